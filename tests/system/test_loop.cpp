@@ -28,8 +28,10 @@ TEST_F(Loop, WalkCommandCyclesThroughTheGaitStepsAndTheMonitorSeesIt) {
   start_control();
   ASSERT_EQ(cmd({"stand"}), 0);
   ASSERT_EQ(cmd({"walk", "--controller", "linear-small", "--gait-period", "0.8"}), 0);
+  // The monitor runs past one participant announcement period (3 s): a discovery packet lost
+  // under load is repeated within it.
   Child monitor(
-      {bin("hexapod_monitor"), "--profile", "hexapod_participant_loopback", "--json", "--duration", "2.5", "--refresh", "0.5"},
+      {bin("hexapod_monitor"), "--profile", "hexapod_participant_loopback", "--json", "--duration", "4.5", "--refresh", "0.5"},
       dds::test::temp_path("monitor.err"), dds::test::temp_path("monitor.out"));
 
   std::vector<std::uint8_t> phases;
@@ -146,9 +148,18 @@ TEST_F(Loop, KilledGatewayIsReportedWithinTwoDeadlinesAndARestartRecovers) {
   EXPECT_LT(ms, 120.0);
   RecordProperty("fault_after_kill_ms", std::to_string(ms));
 
-  start_gateway();  // data back: still holding until a new command
-  std::this_thread::sleep_for(milliseconds(500));
+  // Data back (once the new gateway is discovered, which can take a while under load): the gait
+  // still holds until a new command.
+  const auto restarted_ns = dds::to_nanoseconds(dds::ros_now());
+  start_gateway();
   hexapod_msgs::msg::StabilityState s;
+  bool fresh = false;
+  for (const auto until = Clock::now() + std::chrono::seconds(10); !fresh && Clock::now() < until;) {
+    while (stability.take_latest(s)) fresh = dds::to_nanoseconds(s.header().stamp()) > restarted_ns;
+    std::this_thread::sleep_for(milliseconds(5));
+  }
+  ASSERT_TRUE(fresh) << "no stability computed from the restarted gateway's joint states";
+  std::this_thread::sleep_for(milliseconds(300));
   ASSERT_TRUE(stability.take_latest(s));
   EXPECT_EQ(s.phase(), 5);
   ASSERT_EQ(cmd({"walk"}), 0);
