@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <mutex>
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -26,14 +27,14 @@ namespace topics = dds::topics;
 struct ControlService::Impl {
   Impl(ControlOptions opt, const RobotModel& m, const GainSchedule* fuzzy)
       : o(std::move(opt)), model(m), core(model, o.controller, fuzzy), dds(context_options(o.common)),
-        js_reader(dds.create_reader<sensor_msgs::msg::JointState>(topics::kJointStates, profiles::kSensorStream.reader)),
+        js_reader(dds.create_reader<sensor_msgs::msg::JointState>(topics::kJointStates, profiles::kSensorStream.reader,
+                                                                  {{}, {}, [this] { on_joint_state(); }})),
         imu_reader(dds.create_reader<sensor_msgs::msg::Imu>(topics::kImu, profiles::kSensorStream.reader)),
         gait_reader(dds.create_reader<hexapod_msgs::msg::GaitCommand>(topics::kGaitCommand, profiles::kGaitCommand.reader)),
         diag_reader(dds.create_reader<diagnostic_msgs::msg::DiagnosticArray>(topics::kDiagnostics, profiles::kDiagnostics.reader)),
         cmd_writer(dds.create_writer<hexapod_msgs::msg::JointCommand>(topics::kJointCommands, profiles::kCommandStream.writer)),
         stability_writer(dds.create_writer<hexapod_msgs::msg::StabilityState>(topics::kStability, profiles::kState.writer)),
         gait_writer(dds.create_writer<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.writer)) {
-    waiter.attach(js_reader);
     waiter.attach(gait_reader);
     cmd.position().assign(kJoints, 0.0);
     js.name().reserve(kJoints);
@@ -44,6 +45,14 @@ struct ControlService::Impl {
     period = std::chrono::duration<double>(o.common.period()).count();
   }
 
+  // Joint states drive the tick from Fast DDS's receive thread: one thread wake-up less per
+  // cycle than a WaitSet (issue 3's loop latency). Everything else runs in run()'s thread;
+  // `mutex` keeps the two apart; ticks happen only while run() runs (not during construction).
+  ~Impl() {
+    std::lock_guard<std::mutex> lock(mutex);
+    ticking = false;
+  }
+  void on_joint_state();
   int run();
   void handle_gait_commands();
   void handle_joint_state(double now);
@@ -51,6 +60,9 @@ struct ControlService::Impl {
   void watch_gateway();
   void publish_gait_state();
 
+  std::mutex mutex;     // declared before dds: outlives the receive threads
+  bool ticking = false;  // guarded by mutex
+  bool tick_thread_realtime_tried = false;
   ControlOptions o;
   const RobotModel& model;
   ControlCore core;
@@ -212,18 +224,32 @@ void ControlService::Impl::watch_gateway() {
   }
 }
 
+void ControlService::Impl::on_joint_state() {
+  std::lock_guard<std::mutex> lock(mutex);
+  if (!ticking) return;
+  if (!tick_thread_realtime_tried) {  // Fast DDS's receive thread runs the tick: same priority
+    tick_thread_realtime_tried = true;
+    if (RateLoop::try_realtime(49)) spdlog::info("control: tick thread running with SCHED_FIFO priority 49");
+  }
+  handle_joint_state(std::chrono::duration<double>(Clock::now() - t0).count());
+}
+
 int ControlService::Impl::run() {
   // The other half of the loop: real-time priority where permitted, like the gateway.
   if (RateLoop::try_realtime(49)) spdlog::info("control: running with SCHED_FIFO priority 49");
   spdlog::info("control: controller {}, topics under /{}", to_string(core.posture().mode()), o.common.ros_namespace);
-  publish_gait_state();
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    publish_gait_state();
+    ticking = true;
+  }
   const auto wait = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(period));
   while (!stopping.load()) {
     if (waiter.wait(wait) == dds::WaitResult::kStopped) break;
+    std::lock_guard<std::mutex> lock(mutex);
     const double now = std::chrono::duration<double>(Clock::now() - t0).count();
     watch_gateway();
     handle_gait_commands();
-    handle_joint_state(now);
     watch_sensors(now);
     if (now - last_gait_state >= 1.0) {
       publish_gait_state();
@@ -231,6 +257,8 @@ int ControlService::Impl::run() {
     }
     if (o.common.duration > 0.0 && now >= o.common.duration) break;
   }
+  std::lock_guard<std::mutex> lock(mutex);
+  ticking = false;  // no tick after the last GaitState
   publish_gait_state();
   // Deadline misses up to the last sample received: the misses after a peer's shutdown are not
   // misses of the run. The totals include them.
