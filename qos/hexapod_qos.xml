@@ -181,9 +181,11 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
+    <!-- Depth 4: a command that arrives while the gateway is late stays until taken, so the
+         gateway can tell superseded commands (received, a newer one came) from lost ones. -->
     <data_reader profile_name="command_stream_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
       </topic>
       <qos>
         <reliability>

@@ -3,7 +3,7 @@
 # Runs gateway (loopback backend) and control walking for SECONDS (default 15), RUNS times (default
 # 3) unsecured and secured in turn, on the loopback participant profile and a domain of its own.
 # Prints, per run: time from start to the first accepted STAND (discovery + handshake), the
-# gateway's state -> command round trip (p50, p99, max) and missed commands, from --summary.
+# gateway's state -> command round trip (p50, p99, max) and lost commands (sent, never received), from --summary.
 set -eu
 BUILD="${1:?usage: measure-security.sh BUILD_DIR [RUNS] [SECONDS]}"
 RUNS="${2:-3}"
@@ -19,7 +19,7 @@ export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$((200 + $$ % 30))}"
 now() { date +%s%N; }
 field() { sed -E "s/.*\"$1\":([0-9.]+).*/\1/" "$2"; }
 
-printf '%-9s %3s %12s %10s %10s %10s %8s\n' mode run first_cmd_ms p50_us p99_us max_us missed
+printf '%-9s %3s %12s %10s %10s %10s %8s\n' mode run first_cmd_ms p50_us p99_us max_us lost
 i=1
 while [ "$i" -le "$RUNS" ]; do
   for mode in plain secure; do
@@ -42,7 +42,7 @@ while [ "$i" -le "$RUNS" ]; do
     wait "$g" "$c" || true
     printf '%-9s %3d %12d %10.0f %10.0f %10.0f %8d\n' "$mode" "$i" $(( (t1 - t0) / 1000000 )) \
       "$(field latency_p50_us "$TMP/g.json")" "$(field latency_p99_us "$TMP/g.json")" \
-      "$(field latency_max_us "$TMP/g.json")" "$(field commands_missed "$TMP/g.json")"
+      "$(field latency_max_us "$TMP/g.json")" "$(field commands_lost "$TMP/g.json")"
   done
   i=$((i + 1))
 done

@@ -92,7 +92,8 @@ struct GatewayService::Impl {
   std::uint64_t seq = 0;           // JointState samples written (= their DDS sequence numbers)
   std::uint64_t answered_seq = 0;  // state_seq of the newest valid command
   std::uint64_t commands = 0, invalid_commands = 0, hw_errors = 0;
-  std::uint64_t last_command_seq = 0, commands_missed = 0;  // gaps in JointCommand.seq
+  std::uint64_t last_command_seq = 0;  // JointCommand.seq of the newest one used
+  std::uint64_t commands_superseded = 0, commands_lost = 0;
   std::uint64_t command_missed_in_run = 0;
   std::string last_invalid;
   hw::HwResult last_read = hw::HwResult::kOk;
@@ -106,7 +107,8 @@ struct GatewayService::Impl {
 
 void GatewayService::Impl::take_commands(double now_wall) {
   eprosima::fastdds::dds::SampleInfo info;
-  if (!cmd_reader.take_latest(cmd, &info)) return;
+  std::size_t taken = 0;
+  if (!cmd_reader.take_latest(cmd, &info, &taken)) return;
   JointVector q{};
   const std::string why = decode_joint_command(cmd, model, q);
   if (!why.empty()) {
@@ -116,7 +118,16 @@ void GatewayService::Impl::take_commands(double now_wall) {
     return;
   }
   ++commands;
-  if (last_command_seq != 0 && cmd.seq() > last_command_seq + 1) commands_missed += cmd.seq() - last_command_seq - 1;
+  // Of the commands since the last one used: `taken - 1` arrived but a newer one came in the same
+  // cycle (superseded); the rest of the seq gap never arrived (lost). A control restart resets seq.
+  commands_superseded += taken - 1;
+  if (last_command_seq != 0 && cmd.seq() > last_command_seq) {
+    const std::uint64_t gap = cmd.seq() - last_command_seq;
+    if (gap > taken) {
+      commands_lost += gap - taken;
+      spdlog::debug("gateway: {} joint commands lost before seq {}", gap - taken, cmd.seq());
+    }
+  }
   last_command_seq = cmd.seq();
   command_missed_in_run = cmd_reader.status().deadline_missed;  // excludes the shutdown tail
   goal = q;
@@ -219,7 +230,8 @@ void GatewayService::Impl::publish_diagnostics(const hw::RobotState& s) {
   kv("cycle_work_mean_ms", std::to_string(cs.mean_ms));
   kv("cycle_work_p99_ms", std::to_string(cs.p99_ms));
   kv("commands", std::to_string(commands));
-  kv("commands_missed", std::to_string(commands_missed));
+  kv("commands_superseded", std::to_string(commands_superseded));
+  kv("commands_lost", std::to_string(commands_lost));
   kv("invalid_commands", std::to_string(invalid_commands));
   kv("last_invalid_command", last_invalid);
   kv("command_deadline_missed", std::to_string(rs.deadline_missed));
@@ -327,7 +339,8 @@ int GatewayService::Impl::run() {
   const CycleStats cs = rate.stats();
   const auto rs = cmd_reader.status();
   nlohmann::json j = {{"cycles", seq}, {"overruns", cs.overruns}, {"work_p99_ms", cs.p99_ms}, {"commands", commands},
-                      {"commands_missed", commands_missed}, {"invalid_commands", invalid_commands},
+                      {"commands_superseded", commands_superseded}, {"commands_lost", commands_lost},
+                      {"invalid_commands", invalid_commands},
                       {"command_deadline_missed", command_missed_in_run}, {"command_deadline_missed_total", rs.deadline_missed},
                       {"command_samples_lost", rs.samples_lost},
                       {"latency_count", latency.count()}, {"latency_p50_us", latency.percentile_us(50)},

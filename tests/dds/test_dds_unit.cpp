@@ -262,7 +262,7 @@ TEST(Profiles, GiveTheDocumentedQos) {
   };
   const Expect expectations[] = {
       {hd::profiles::kSensorStream, false, false, 1, 1, 2 * T, 3 * T},
-      {hd::profiles::kCommandStream, false, false, 1, 1, 2 * T, 3 * T},
+      {hd::profiles::kCommandStream, false, false, 1, 4, 2 * T, 3 * T},
       {hd::profiles::kGaitCommand, true, true, 1, 8, 0ns, 0ns},
       {hd::profiles::kState, true, true, 1, 1, 0ns, 0ns},
       {hd::profiles::kDiagnostics, true, true, 1, 1, 0ns, 0ns},

@@ -31,19 +31,21 @@ class Reader {
   Reader(eprosima::fastdds::dds::DataReader* reader, const ReaderListener* listener)
       : reader_(reader), listener_(listener) {}
 
-  // Takes every pending sample and leaves the newest valid one in `out` (and its info in *info).
-  // False when there was none; `out` is then unchanged. Deserialises into `out`, so a sample
-  // whose sequences fit out's capacity costs no allocation.
-  bool take_latest(T& out, eprosima::fastdds::dds::SampleInfo* info = nullptr) {
+  // Takes every pending sample and leaves the newest valid one in `out` (and its info in *info;
+  // how many valid samples were taken in *taken). False when there was none; `out` is then
+  // unchanged. Deserialises into `out`, so a sample whose sequences fit out's capacity costs no
+  // allocation.
+  bool take_latest(T& out, eprosima::fastdds::dds::SampleInfo* info = nullptr, std::size_t* taken = nullptr) {
     eprosima::fastdds::dds::SampleInfo current;
-    bool got = false;
+    std::size_t n = 0;
     // Fast DDS deserialises only valid samples, so an invalid one (dispose) leaves `out` alone.
     while (reader_->take_next_sample(&out, &current) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!current.valid_data) continue;
-      got = true;
+      ++n;
       if (info != nullptr) *info = current;
     }
-    return got;
+    if (taken != nullptr) *taken = n;
+    return n > 0;
   }
 
   // Takes every pending valid sample, appended to out in arrival order. Returns how many.
