@@ -2,8 +2,11 @@
 // sensor_msgs/JointState of 18 joints and a hexapod_msgs/JointCommand of 18 positions, on the
 // project's own profiles (sensor_stream / command_stream, best effort, keep last 1).
 //
-//   bench_dds_pingpong [--round-trips N] [--warmup N] [--participant default|loopback]
-//                      [--domain D] [--qos FILE] [--json]
+//   bench_dds_pingpong [--round-trips N] [--warmup N] [--interval-us N]
+//                      [--participant default|loopback] [--domain D] [--qos FILE] [--json]
+//
+// --interval-us paces the pings (one every N us, like the control loop's period) instead of
+// sending the next at once: both processes then sleep between round trips, as the loop's do.
 //
 // The ping process times write -> reply received on the steady clock; it starts the pong process
 // (itself with --pong) for each case. Cases: JointState -> JointState, JointCommand ->
@@ -39,6 +42,7 @@ using JointCommand = hexapod_msgs::msg::JointCommand;
 struct Options {
   int round_trips = 10000;
   int warmup = 500;
+  int interval_us = 0;  // 0: back to back
   std::string participant = "default";
   std::uint32_t domain = 0;
   std::string qos = HEXAPOD_DEFAULT_QOS_FILE;
@@ -155,7 +159,12 @@ int run_ping(const Options& o, const std::string& name) {
   hexapod::bench::LatencyRecorder recorder(static_cast<std::size_t>(o.round_trips));
   std::size_t lost = 0;
   const int total = o.warmup + o.round_trips;
+  auto next = std::chrono::steady_clock::now();
   for (int i = 1; i <= total; ++i) {
+    if (o.interval_us > 0) {
+      next += std::chrono::microseconds(o.interval_us);
+      std::this_thread::sleep_until(next);
+    }
     set_tag(ping, i);
     const auto t0 = std::chrono::steady_clock::now();
     writer.write(ping);
@@ -173,7 +182,8 @@ int run_ping(const Options& o, const std::string& name) {
   }
   stop_pong(writer, ping, pid);
   const auto s = recorder.summary();
-  const std::string label = name + " (" + o.participant + ")";
+  const std::string label = name + " (" + o.participant +
+                            (o.interval_us > 0 ? ", every " + std::to_string(o.interval_us) + " us" : std::string()) + ")";
   if (o.json) {
     hexapod::bench::print_summary_json(stdout, label, s, lost);
   } else {
@@ -196,6 +206,8 @@ Options parse(int argc, char** argv) {
       o.round_trips = std::stoi(value());
     } else if (a == "--warmup") {
       o.warmup = std::stoi(value());
+    } else if (a == "--interval-us") {
+      o.interval_us = std::stoi(value());
     } else if (a == "--participant") {
       o.participant = value();
       if (o.participant != "default" && o.participant != "loopback") throw hd::DdsError("--participant: default|loopback");
@@ -208,15 +220,16 @@ Options parse(int argc, char** argv) {
     } else if (a == "--pong") {
       o.pong_case = value();
     } else if (a == "--help" || a == "-h") {
-      std::printf("usage: %s [--round-trips N] [--warmup N] [--participant default|loopback] [--domain D] "
-                  "[--qos FILE] [--json]\n",
+      std::printf("usage: %s [--round-trips N] [--warmup N] [--interval-us N (0: back to back)] "
+                  "[--participant default|loopback] [--domain D] [--qos FILE] [--json]\n",
                   argv[0]);
       std::exit(0);
     } else {
       throw hd::DdsError("unknown option " + a);
     }
   }
-  if (o.round_trips <= 0 || o.warmup < 0) throw hd::DdsError("--round-trips must be > 0, --warmup >= 0");
+  if (o.round_trips <= 0 || o.warmup < 0 || o.interval_us < 0)
+    throw hd::DdsError("--round-trips must be > 0, --warmup and --interval-us >= 0");
   return o;
 }
 

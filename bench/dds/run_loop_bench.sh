@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The control loop's round trip against a plain Fast DDS ping-pong, in one run (issue 3):
-#  1. bench_dds_pingpong: JointState -> JointCommand sized ping-pong between two processes;
+#  1. bench_dds_pingpong: JointState -> JointCommand sized ping-pong between two processes, back
+#     to back and paced at the loop's period (sleeping between round trips costs wake-ups);
 #  2. gateway (loopback) + control at 500 Hz for 10,000 cycles: state -> command round trip
 #     measured by the gateway (send time of each JointState, reception time of the command);
 #  3. the same loop for 60 s at 500 Hz with two monitors attached: deadline misses, lost commands.
@@ -17,9 +18,10 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
 trap cleanup EXIT
 
-echo "== plain ping-pong (10,000 round trips, loopback UDP)"
+echo "== plain ping-pong (10,000 round trips, loopback), back to back and paced at the loop's 2 ms"
 "$build/bench/dds/bench_dds_pingpong" --participant loopback --round-trips 10000 --json > "$out/pingpong.json"
-cat "$out/pingpong.json"
+"$build/bench/dds/bench_dds_pingpong" --participant loopback --round-trips 10000 --interval-us 2000 --json > "$out/pingpong-paced.json"
+cat "$out/pingpong.json" "$out/pingpong-paced.json"
 
 run_loop() {  # $1 seconds, $2 number of monitors, $3 tag
   local secs=$1 monitors=$2 tag=$3
@@ -54,19 +56,24 @@ for k in ("joint_states", "joint_commands", "stability"):
 /usr/bin/python3 - "$out" <<'PY'
 import json, sys, os
 out = sys.argv[1]
-pp = [json.loads(l) for l in open(os.path.join(out, "pingpong.json")) if l.strip()]
-case = next(c for c in pp if c["case"].startswith("joint_state->joint_command"))
+def shaped(name):  # the loop's shape: JointState -> JointCommand
+    pp = [json.loads(l) for l in open(os.path.join(out, name)) if l.strip()]
+    return next(c for c in pp if c["case"].startswith("joint_state->joint_command"))
+case, paced = shaped("pingpong.json"), shaped("pingpong-paced.json")
 loop = json.load(open(os.path.join(out, "loop-gateway.json")))
 soak = json.load(open(os.path.join(out, "soak-gateway.json")))
 ctl = json.load(open(os.path.join(out, "soak-control.json")))
 ratio = loop["latency_p50_us"] / case["p50_us"]
+ratio_paced = loop["latency_p50_us"] / paced["p50_us"]
 print()
 print("| measure | p50 us | p99 us | max us |")
 print("|---|---|---|---|")
-print(f"| plain ping-pong JointState -> JointCommand | {case['p50_us']:.0f} | {case['p99_us']:.0f} | {case['max_us']:.0f} |")
+print(f"| plain ping-pong JointState -> JointCommand, back to back | {case['p50_us']:.0f} | {case['p99_us']:.0f} | {case['max_us']:.0f} |")
+print(f"| plain ping-pong JointState -> JointCommand, one every 2 ms | {paced['p50_us']:.0f} | {paced['p99_us']:.0f} | {paced['max_us']:.0f} |")
 print(f"| control loop round trip ({loop['latency_count']} cycles, 500 Hz) | {loop['latency_p50_us']:.0f} | {loop['latency_p99_us']:.0f} | {loop['latency_max_us']:.0f} |")
-print(f"\nloop p50 / ping-pong p50 = {ratio:.2f} (target <= 1.5)")
-print(f"soak: {soak['cycles']} cycles, commands missed {soak['commands_missed']}, gateway command deadline missed {soak['command_deadline_missed']}, "
+print(f"\nloop p50 / ping-pong p50: {ratio:.2f} back to back, {ratio_paced:.2f} paced like the loop (target <= 1.5)")
+print(f"soak: {soak['cycles']} cycles, commands lost {soak['commands_lost']}, superseded {soak['commands_superseded']}, "
+      f"gateway command deadline missed {soak['command_deadline_missed']}, "
       f"control joint-state deadline missed {ctl['joint_state_deadline_missed']}, imu {ctl['imu_deadline_missed']}")
 PY
 echo "raw results in $out"
