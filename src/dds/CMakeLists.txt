@@ -12,6 +12,7 @@ add_library(hexapod_dds STATIC
   qos_file.cpp
   rate_limited_log.cpp
   security.cpp
+  shm_clean.cpp
   signal_watcher.cpp
   waiter.cpp)
 set_target_properties(hexapod_dds PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -9,9 +9,12 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
+#include <spdlog/spdlog.h>
+
 #include "hexapod/dds/domain.hpp"
 #include "hexapod/dds/error.hpp"
 #include "hexapod/dds/qos_file.hpp"
+#include "hexapod/dds/shm_clean.hpp"
 
 namespace hexapod::dds {
 
@@ -57,6 +60,10 @@ Context::Context(ContextOptions options) : options_(std::move(options)) {
 
   check_qos_file(options_.qos_file);  // missing / malformed: error with the file and line
   require_profile(options_.qos_file, "participant", options_.participant_profile);
+
+  // What kill -9 of an earlier participant left (tests/system/test_kill_storm.cpp).
+  if (const int n = remove_stale_shm_segments(); n > 0)
+    spdlog::info("removed {} shared-memory segment(s) of dead Fast DDS participants from /dev/shm", n);
 
   auto* factory = DomainParticipantFactory::get_instance();
   // Loading the same file again (a second Context in one process) is accepted by Fast DDS.
