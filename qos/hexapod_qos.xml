@@ -110,6 +110,30 @@
       </rtps>
     </participant>
 
+    <!-- As hexapod_participant_loopback plus shared memory, the default profile's same-host path
+         without traffic off the host: the kill -9 test (tests/system/test_kill_storm.cpp) checks that
+         killed services leave no /dev/shm files behind. Use it for every participant: one on
+         hexapod_participant_loopback (UDP only) discovered only some of them. -->
+    <participant profile_name="hexapod_participant_loopback_shm">
+      <rtps>
+        <name>hexapod_loopback_shm</name>
+        <builtin>
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+        </builtin>
+        <userTransports>
+          <transport_id>hexapod_udpv4_loopback</transport_id>
+          <transport_id>hexapod_shm</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
     <!-- joint_states, imu: gateway -> control, one sample per loop period. Offered deadline 2 periods. -->
     <data_writer profile_name="sensor_stream_writer">
       <topic>

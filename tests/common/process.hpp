@@ -76,6 +76,7 @@ class Child {
   void signal(int sig) const {
     if (pid_ > 0) ::kill(pid_, sig);
   }
+  pid_t pid() const { return pid_; }  // -1 once reaped
   bool running() {
     if (pid_ <= 0) return false;
     return !wait(std::chrono::milliseconds(0)).has_value();

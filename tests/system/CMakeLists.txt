@@ -8,3 +8,13 @@ target_compile_definitions(test_system PRIVATE
   HEXAPOD_DEFAULT_ROBOT_FILE="${HEXAPOD_CONFIG_DIR}/robot.yaml")
 add_dependencies(test_system hexapod_gateway hexapod_control hexapod_cmd hexapod_monitor)
 gtest_discover_tests(test_system PROPERTIES TIMEOUT 120 LABELS system)
+
+# Reliability (issue 8): 20 kill -9s of gateway or control at random moments of a walk.
+add_executable(test_kill_storm test_kill_storm.cpp)
+target_include_directories(test_kill_storm PRIVATE ../common)
+target_link_libraries(test_kill_storm PRIVATE hexapod_dds hexapod_core GTest::gtest_main hexapod_warnings)
+target_compile_definitions(test_kill_storm PRIVATE
+  HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>"
+  HEXAPOD_DEFAULT_ROBOT_FILE="${HEXAPOD_CONFIG_DIR}/robot.yaml")
+add_dependencies(test_kill_storm hexapod_gateway hexapod_control)
+gtest_discover_tests(test_kill_storm PROPERTIES TIMEOUT 180 LABELS "system;reliability")

@@ -2,9 +2,13 @@
 // gives the test a DDS participant of its own (the loopback profile) to watch and command them.
 #pragma once
 
+#include <chrono>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <string>
+#include <thread>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -26,17 +30,17 @@ class RobotFixture : public ::testing::Test {
     setenv("ROS_DOMAIN_ID", std::to_string(domain_).c_str(), 1);
     dds::ContextOptions o;
     o.qos_file = HEXAPOD_DEFAULT_QOS_FILE;
-    o.participant_profile = "hexapod_participant_loopback";
+    o.participant_profile = profile_;
     ctx_ = std::make_unique<dds::Context>(o);
   }
 
   std::vector<std::string> common_args(const char* exe) const {
-    return {bin(exe), "--profile", "hexapod_participant_loopback", "--log-level", "warn"};
+    return {bin(exe), "--profile", profile_, "--log-level", "warn"};
   }
 
   void start_gateway(std::vector<std::string> extra = {}) {
     auto args = common_args("hexapod_gateway");
-    args.insert(args.end(), {"--backend", "loopback", "--safe-timeout", "0.5"});
+    args.insert(args.end(), {"--backend", "loopback", "--safe-timeout", safe_timeout_});
     args.insert(args.end(), extra.begin(), extra.end());
     gateway_ = std::make_unique<Child>(args, dds::test::temp_path("gateway.err"));
   }
@@ -56,8 +60,42 @@ class RobotFixture : public ::testing::Test {
     return rc.value_or(-1);
   }
 
+  // A GaitCommand from the test's own participant (no process start-up, unlike cmd()) and the
+  // control service's verdict: (accepted, reason), nullopt when none came within the timeout.
+  using Verdict = std::optional<std::pair<bool, std::string>>;
+  Verdict send_gait(std::uint8_t command, std::uint8_t controller, std::uint32_t id, double period = 1.6,
+                    std::chrono::milliseconds timeout = std::chrono::seconds(5)) {
+    if (!gait_writer_) {
+      gait_writer_ = std::make_unique<dds::Writer<hexapod_msgs::msg::GaitCommand>>(
+          ctx_->create_writer<hexapod_msgs::msg::GaitCommand>(dds::topics::kGaitCommand, dds::profiles::kGaitCommand.writer));
+      verdicts_ = std::make_unique<dds::Reader<hexapod_msgs::msg::GaitState>>(
+          ctx_->create_reader<hexapod_msgs::msg::GaitState>(dds::topics::kGaitState, dds::profiles::kState.reader));
+    }
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    if (!gait_writer_->wait_for_readers(1, timeout)) return std::nullopt;
+    hexapod_msgs::msg::GaitCommand m;
+    m.command(command);
+    m.controller(controller);
+    m.step_length(0.04);
+    m.step_height(0.03);
+    m.period(period);
+    m.command_id(id);
+    gait_writer_->write(m);
+    hexapod_msgs::msg::GaitState g;
+    while (std::chrono::steady_clock::now() < end) {
+      while (verdicts_->take_latest(g))
+        if (g.last_command_id() == id) return std::make_pair(g.last_command_accepted(), g.reason());
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return std::nullopt;
+  }
+
+  std::string profile_ = "hexapod_participant_loopback";  // the services' and hexapod_cmd's
+  std::string safe_timeout_ = "0.5";                       // the gateway's --safe-timeout, s
   std::uint32_t domain_ = 0;
   std::unique_ptr<dds::Context> ctx_;
+  std::unique_ptr<dds::Writer<hexapod_msgs::msg::GaitCommand>> gait_writer_;
+  std::unique_ptr<dds::Reader<hexapod_msgs::msg::GaitState>> verdicts_;
   std::unique_ptr<Child> gateway_, control_;
 };
 

@@ -90,26 +90,8 @@ TEST_F(Loop, InvalidCommandsAreRejectedWithReasons) {
   EXPECT_EQ(cmd({"jump"}, &err), 64);  // not a command: usage error before anything is sent
 
   // Raw GaitCommands with values no tool would send.
-  auto writer = ctx_->create_writer<hexapod_msgs::msg::GaitCommand>(topics::kGaitCommand, profiles::kGaitCommand.writer);
-  auto state = ctx_->create_reader<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.reader);
-  ASSERT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(5)));
   auto verdict = [&](std::uint8_t command, std::uint8_t controller, std::uint32_t id) {
-    hexapod_msgs::msg::GaitCommand m;
-    m.command(command);
-    m.controller(controller);
-    m.step_length(0.04);
-    m.step_height(0.03);
-    m.period(1.6);
-    m.command_id(id);
-    writer.write(m);
-    hexapod_msgs::msg::GaitState g;
-    const auto end = Clock::now() + std::chrono::seconds(5);
-    while (Clock::now() < end) {
-      while (state.take_latest(g))
-        if (g.last_command_id() == id) return std::make_pair(g.last_command_accepted(), g.reason());
-      std::this_thread::sleep_for(milliseconds(5));
-    }
-    return std::make_pair(true, std::string("no verdict"));
+    return send_gait(command, controller, id).value_or(std::make_pair(true, std::string("no verdict")));
   };
   const auto bad_command = verdict(9, 0, 101);
   EXPECT_FALSE(bad_command.first);
