@@ -63,3 +63,16 @@ target_compile_definitions(test_network PRIVATE HEXAPOD_FASTDDS="${HEXAPOD_FASTD
 # RUN_SERIAL: the namespaces isolate addresses and ports, but a robot, a discovery server and the
 # remote tools at once keep their timing on a loaded 2-core machine only when run alone.
 gtest_discover_tests(test_network PROPERTIES TIMEOUT 150 LABELS interop RUN_SERIAL TRUE)
+
+# Reliability (issue 8): 10 % packet loss, then an outage, between the gateway's and the control
+# service's namespaces. The loss is an nftables rule (this kernel has no sch_netem).
+find_program(HEXAPOD_NFT nft PATHS /usr/sbin /sbin REQUIRED)
+add_executable(test_lossy_network test_lossy_network.cpp)
+target_include_directories(test_lossy_network PRIVATE ../common)
+target_link_libraries(test_lossy_network PRIVATE hexapod_dds hexapod_core nlohmann_json::nlohmann_json GTest::gtest_main hexapod_warnings)
+target_compile_definitions(test_lossy_network PRIVATE
+  HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>" HEXAPOD_IP="${HEXAPOD_IP}" HEXAPOD_NFT="${HEXAPOD_NFT}"
+  HEXAPOD_DEFAULT_ROBOT_FILE="${HEXAPOD_CONFIG_DIR}/robot.yaml")
+add_dependencies(test_lossy_network hexapod_gateway hexapod_control hexapod_cmd hexapod_monitor)
+# RUN_SERIAL: its rates and deadlines are the measurement; a parallel job would skew them.
+gtest_discover_tests(test_lossy_network PROPERTIES TIMEOUT 180 LABELS "interop;reliability" RUN_SERIAL TRUE)

@@ -41,7 +41,10 @@ class NetnsPair {
     const std::string id = std::to_string(::getpid());
     robot_ = "hxr" + id;
     monitor_ = "hxm" + id;
-    const std::string va = "hxv" + id + "a", vb = "hxv" + id + "b";
+    robot_if_ = "hxv" + id + "a";
+    monitor_if_ = "hxv" + id + "b";
+    const std::string& va = robot_if_;
+    const std::string& vb = monitor_if_;
     const std::vector<std::vector<std::string>> steps = {
         {"netns", "add", robot_},
         {"netns", "add", monitor_},
@@ -67,6 +70,9 @@ class NetnsPair {
 
   const std::string& robot() const { return robot_; }
   const std::string& monitor() const { return monitor_; }
+  // The veth ends: robot_if() in robot(), monitor_if() in monitor().
+  const std::string& robot_if() const { return robot_if_; }
+  const std::string& monitor_if() const { return monitor_if_; }
 
  private:
   void run_or_throw(const std::vector<std::string>& args) {
@@ -96,7 +102,7 @@ class NetnsPair {
     }
   }
 
-  std::string robot_, monitor_;
+  std::string robot_, monitor_, robot_if_, monitor_if_;
 };
 
 }  // namespace hexapod::interop_test
