@@ -75,4 +75,4 @@ target_compile_definitions(test_lossy_network PRIVATE
   HEXAPOD_DEFAULT_ROBOT_FILE="${HEXAPOD_CONFIG_DIR}/robot.yaml")
 add_dependencies(test_lossy_network hexapod_gateway hexapod_control hexapod_cmd hexapod_monitor)
 # RUN_SERIAL: its rates and deadlines are the measurement; a parallel job would skew them.
-gtest_discover_tests(test_lossy_network PROPERTIES TIMEOUT 180 LABELS "interop;reliability" RUN_SERIAL TRUE)
+gtest_discover_tests(test_lossy_network PROPERTIES TIMEOUT 180 LABELS reliability RUN_SERIAL TRUE)

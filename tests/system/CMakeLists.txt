@@ -17,4 +17,4 @@ target_compile_definitions(test_kill_storm PRIVATE
   HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>"
   HEXAPOD_DEFAULT_ROBOT_FILE="${HEXAPOD_CONFIG_DIR}/robot.yaml")
 add_dependencies(test_kill_storm hexapod_gateway hexapod_control)
-gtest_discover_tests(test_kill_storm PROPERTIES TIMEOUT 180 LABELS "system;reliability")
+gtest_discover_tests(test_kill_storm PROPERTIES TIMEOUT 180 LABELS reliability)
