@@ -2,8 +2,9 @@
 // of a walk. Each round: the survivor reaches its safe state within its deadline budget, the
 // restarted service takes the walk up again, and in the end the killed processes' shared-memory
 // segments are gone from /dev/shm. The seed is printed; HEXAPOD_KILL_SEED=N repeats a run and
-// HEXAPOD_KILL_ROUNDS=N sets the number of rounds (the long form, docs/reliability-faults.md),
-// HEXAPOD_KILL_PROFILE=NAME the participant profile.
+// HEXAPOD_KILL_ROUNDS=N sets the number of rounds (the long form, docs/reliability-faults.md).
+// Over UDP (as the other system tests) and, shorter, with shared memory, where Fast DDS 2.9 is slow
+// to recover a restarted peer and the /dev/shm files are checked.
 #include <dirent.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -89,10 +90,7 @@ double percentile(std::vector<double> v, double p) {
 class KillStorm : public RobotFixture {
  protected:
   void SetUp() override {
-    // Shared memory between the services, as on the robot (the default profile), for everyone:
-    // a UDP-only participant does not discover them all.
-    const char* profile = std::getenv("HEXAPOD_KILL_PROFILE");  // to compare, e.g. the UDP-only one
-    profile_ = profile != nullptr && *profile != '\0' ? profile : "hexapod_participant_loopback_shm";
+    profile_ = storm_profile();
     safe_timeout_ = std::to_string(kSafeTimeoutS);
     RobotFixture::SetUp();
     standing_pose(model_, stand_);
@@ -106,6 +104,11 @@ class KillStorm : public RobotFixture {
         ctx_->create_reader<sensor_msgs::msg::JointState>(topics::kJointStates, profiles::kSensorStream.reader));
   }
 
+  virtual const char* storm_profile() const { return "hexapod_participant_loopback"; }
+  virtual std::chrono::seconds recovery_limit() const { return std::chrono::seconds(15); }
+
+  void storm(std::size_t rounds);
+
   // SIGTERM, not the Child's SIGKILL: the services delete their entities and their shared memory.
   void TearDown() override {
     for (Child* c : {gateway_.get(), control_.get()})
@@ -117,8 +120,7 @@ class KillStorm : public RobotFixture {
 
   // Stand (when relaxed) and walk, retried while the control service refuses for missing data
   // (just restarted gateway) or has not matched yet; true once the walk is accepted.
-  bool walk(bool stand_first) {
-    const auto end = Clock::now() + std::chrono::seconds(10);
+  bool walk(bool stand_first, Clock::time_point end) {
     while (Clock::now() < end) {
       if (stand_first) {
         const auto v = send_gait(0, 1, ++id_, 0.8, milliseconds(1000));
@@ -137,11 +139,11 @@ class KillStorm : public RobotFixture {
   }
 
   // Walk until walking() confirms it: a restarted service's first seconds may still hold on a
-  // gap in the data (counted in retries_). True within 15 s.
+  // gap in the data (counted in retries_). True within recovery_limit().
   bool recover(bool stand_first) {
-    const auto end = Clock::now() + std::chrono::seconds(15);
+    const auto end = Clock::now() + recovery_limit();
     while (Clock::now() < end) {
-      if (!walk(stand_first)) return false;
+      if (!walk(stand_first, end)) return false;
       if (walking()) return true;
       ++retries_;
       stand_first = false;  // a hold keeps the stance: walk is enough
@@ -206,10 +208,25 @@ class KillStorm : public RobotFixture {
   std::unique_ptr<dds::Reader<sensor_msgs::msg::JointState>> states_;
 };
 
-TEST_F(KillStorm, TwentyKillsAtRandomMomentsEachSafeWithinBudgetAndRecovered) {
+// Shared memory between the services, as the default profile has on one host, for every
+// participant (one on UDP only discovered only some of them).
+class KillStormSharedMemory : public KillStorm {
+ protected:
+  const char* storm_profile() const override { return "hexapod_participant_loopback_shm"; }
+  // Fast DDS 2.9 resets a dead owner's shared-memory port while its peers still write into the
+  // old one (fixed upstream later): data from a restarted service took 1.4 s to over 10 s here.
+  std::chrono::seconds recovery_limit() const override { return std::chrono::seconds(40); }
+};
+
+TEST_F(KillStorm, TwentyKillsAtRandomMomentsEachSafeWithinBudgetAndRecovered) { storm(env_or("HEXAPOD_KILL_ROUNDS", 20)); }
+
+TEST_F(KillStormSharedMemory, SixKillsLeaveNoSegmentsBehindAndTheServicesRecover) {
+  storm(env_or("HEXAPOD_KILL_SHM_ROUNDS", 6));
+}
+
+void KillStorm::storm(std::size_t rounds) {
   const std::uint64_t seed = env_or("HEXAPOD_KILL_SEED", std::random_device{}());
-  const std::size_t rounds = env_or("HEXAPOD_KILL_ROUNDS", 20);
-  std::printf("kill storm: seed %llu, %zu rounds (HEXAPOD_KILL_SEED=%llu repeats it)\n",
+  std::printf("kill storm on %s: seed %llu, %zu rounds (HEXAPOD_KILL_SEED=%llu repeats it)\n", profile_.c_str(),
               static_cast<unsigned long long>(seed), rounds, static_cast<unsigned long long>(seed));
   RecordProperty("seed", std::to_string(seed));
   std::mt19937_64 rng(seed);
@@ -309,7 +326,7 @@ TEST_F(KillStorm, TwentyKillsAtRandomMomentsEachSafeWithinBudgetAndRecovered) {
   std::printf("shared memory: %zu files the killed processes had open, %zu still there and unused; "
               "/dev/shm fastrtps_* files: %zu before, %zu after (with the two live services)\n",
               killed_files.size(), stale.size(), shm_before, shm_after);
-  if (profile_.find("shm") != std::string::npos)
+  if (profile_.find("shm") != std::string::npos)  // otherwise there is nothing to find
     EXPECT_FALSE(killed_files.empty()) << "the services used no shared memory: the check would prove nothing";
   EXPECT_TRUE(stale.empty()) << stale.size() << " stale, e.g. " << (stale.empty() ? "" : stale.front());
 
