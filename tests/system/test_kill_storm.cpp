@@ -117,7 +117,6 @@ class KillStorm : public RobotFixture {
       if (c != nullptr) c->wait(std::chrono::seconds(5));
   }
 
-
   // Stand (when relaxed) and walk, retried while the control service refuses for missing data
   // (just restarted gateway) or has not matched yet; true once the walk is accepted.
   bool walk(bool stand_first, Clock::time_point end) {
