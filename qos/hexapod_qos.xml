@@ -40,8 +40,7 @@
           <address>127.0.0.1</address>
         </interfaceWhiteList>
       </transport_descriptor>
-      <!-- Across machines (docs/interop.md): UDP through one whitelisted interface plus loopback, and
-           shared memory (same host only). Site values: the example network 10.200.0.0/24 of
+      <!-- Across machines (docs/interop.md): UDP through one whitelisted interface plus loopback. Site values: the example network 10.200.0.0/24 of
            docs/interop.md and tests/interop/test_network.cpp, robot 10.200.0.1, monitor 10.200.0.2;
            edit the addresses for yours. -->
       <transport_descriptor>
@@ -60,10 +59,6 @@
           <address>127.0.0.1</address>
         </interfaceWhiteList>
       </transport_descriptor>
-      <transport_descriptor>
-        <transport_id>hexapod_shm_net</transport_id>
-        <type>SHM</type>
-      </transport_descriptor>
       <!-- As hexapod_udpv4_loopback, for more than four participants on one domain (several robots,
            their monitors): a unicast-only participant announces itself to the first
            maxInitialPeersRange participant ports of each initial peer, 4 by default. -->
@@ -77,10 +72,25 @@
       </transport_descriptor>
     </transport_descriptors>
 
-    <!-- Default: UDPv4 (other hosts, ROS 2 monitors) and shared memory (same host). -->
+    <!-- Default: UDPv4 only, same host included. Shared memory is opt-in (hexapod_participant_shm):
+         with Fast DDS 2.9.1, a service restarted after kill -9 took 1.4-3.4 s to get its peer's data
+         over SHM (0.4 s over UDP), and twice in about 55 restarts never got it again
+         (docs/reliability-faults.md). A robot's services must come back after a crash. -->
     <participant profile_name="hexapod_participant" is_default_profile="true">
       <rtps>
         <name>hexapod</name>
+        <userTransports>
+          <transport_id>hexapod_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- UDPv4 and shared memory (same host): less copying for large samples, at the restart cost
+         above. For containers, it needs host IPC. -->
+    <participant profile_name="hexapod_participant_shm">
+      <rtps>
+        <name>hexapod_shm</name>
         <userTransports>
           <transport_id>hexapod_udpv4</transport_id>
           <transport_id>hexapod_shm</transport_id>
@@ -407,7 +417,6 @@
         <name>hexapod_robot_net</name>
         <userTransports>
           <transport_id>hexapod_udpv4_robot_net</transport_id>
-          <transport_id>hexapod_shm_net</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
@@ -419,7 +428,6 @@
         <name>hexapod_monitor_net</name>
         <userTransports>
           <transport_id>hexapod_udpv4_monitor_net</transport_id>
-          <transport_id>hexapod_shm_net</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>

@@ -344,8 +344,9 @@ void KillStorm::storm(std::size_t rounds) {
   std::printf("shared memory: %zu files the killed processes had open, %zu still there and unused; "
               "/dev/shm fastrtps_* files: %zu before, %zu after (with the two live services)\n",
               killed_files.size(), stale.size(), shm_before, shm_after);
-  if (profile_.find("shm") != std::string::npos)  // otherwise there is nothing to find
+  if (profile_.find("shm") != std::string::npos) {  // otherwise there is nothing to find
     EXPECT_FALSE(killed_files.empty()) << "the services used no shared memory: the check would prove nothing";
+  }
   EXPECT_TRUE(stale.empty()) << stale.size() << " stale, e.g. " << (stale.empty() ? "" : stale.front());
 
   std::printf("kill storm: %zu of %zu rounds in %.1f s\n", done, rounds, total_s);

@@ -17,7 +17,7 @@ struct EndpointProfile {
 };
 
 namespace profiles {
-inline constexpr std::string_view kParticipant = "hexapod_participant";  // UDPv4 + SHM
+inline constexpr std::string_view kParticipant = "hexapod_participant";  // UDPv4 (SHM: hexapod_participant_shm)
 inline constexpr std::string_view kParticipantLoopback = "hexapod_participant_loopback";  // UDP 127.0.0.1
 // joint_states, imu: best effort, volatile, keep last 1, deadline.
 inline constexpr EndpointProfile kSensorStream{"sensor_stream_writer", "sensor_stream_reader"};
