@@ -23,15 +23,19 @@ echo "== plain ping-pong (10,000 round trips, loopback), back to back and paced 
 "$build/bench/dds/bench_dds_pingpong" --participant loopback --round-trips 10000 --interval-us 2000 --json > "$out/pingpong-paced.json"
 cat "$out/pingpong.json" "$out/pingpong-paced.json"
 
-run_loop() {  # $1 seconds, $2 number of monitors, $3 tag
+# $1 seconds of steady state, $2 monitors, $3 tag. Start-up (discovery, the stand and walk
+# commands' participants) takes the first 4 s; --stats-after 4 counts the window after it.
+run_loop() {
   local secs=$1 monitors=$2 tag=$3
   pids=()
-  "$apps/hexapod_control" "${profile[@]}" --period-ms 2 --controller fuzzy --duration $((secs + 4)) --summary "$out/$tag-control.json" &
+  "$apps/hexapod_control" "${profile[@]}" --period-ms 2 --controller fuzzy --duration $((secs + 6)) --stats-after 4 \
+    --summary "$out/$tag-control.json" &
   pids+=($!)
-  "$apps/hexapod_gateway" "${profile[@]}" --backend loopback --period-ms 2 --duration $((secs + 2)) --summary "$out/$tag-gateway.json" &
+  "$apps/hexapod_gateway" "${profile[@]}" --backend loopback --period-ms 2 --duration $((secs + 4)) --stats-after 4 \
+    --summary "$out/$tag-gateway.json" &
   pids+=($!)
   for m in $(seq 1 "$monitors"); do
-    "$apps/hexapod_monitor" "${profile[@]}" --period-ms 2 --json --refresh 1 --duration $((secs + 3)) > "$out/$tag-monitor$m.jsonl" &
+    "$apps/hexapod_monitor" "${profile[@]}" --period-ms 2 --json --refresh 1 --duration $((secs + 5)) > "$out/$tag-monitor$m.jsonl" &
     pids+=($!)
   done
   sleep 1
@@ -72,8 +76,14 @@ print(f"| plain ping-pong JointState -> JointCommand, back to back | {case['p50_
 print(f"| plain ping-pong JointState -> JointCommand, one every 2 ms | {paced['p50_us']:.0f} | {paced['p99_us']:.0f} | {paced['max_us']:.0f} |")
 print(f"| control loop round trip ({loop['latency_count']} cycles, 500 Hz) | {loop['latency_p50_us']:.0f} | {loop['latency_p99_us']:.0f} | {loop['latency_max_us']:.0f} |")
 print(f"\nloop p50 / ping-pong p50: {ratio:.2f} back to back, {ratio_paced:.2f} paced like the loop (target <= 1.5)")
-print(f"soak: {soak['cycles']} cycles, commands lost {soak['commands_lost']}, superseded {soak['commands_superseded']}, "
-      f"gateway command deadline missed {soak['command_deadline_missed']}, "
-      f"control joint-state deadline missed {ctl['joint_state_deadline_missed']}, imu {ctl['imu_deadline_missed']}")
+w, cw = soak["window"], ctl["window"]
+print(f"soak, whole run: {soak['cycles']} cycles, commands lost {soak['commands_lost']}, superseded {soak['commands_superseded']}, "
+      f"gateway command deadline missed {soak['command_deadline_missed']}, control joint-state deadline missed "
+      f"{ctl['joint_state_deadline_missed']}, imu {ctl['imu_deadline_missed']}")
+print(f"soak, steady state from {w['from_s']:.0f} s ({cw['ticks']} ticks): commands lost {w['commands_lost']}, superseded "
+      f"{w['commands_superseded']}, gateway command deadline missed {w['command_deadline_missed']}, state deadline offered "
+      f"missed {w['state_deadline_offered_missed']}, cycle overruns {w['overruns']}; control joint-state deadline missed "
+      f"{cw['joint_state_deadline_missed']}, imu {cw['imu_deadline_missed']}, command deadline offered missed "
+      f"{cw['command_deadline_offered_missed']}")
 PY
 echo "raw results in $out"

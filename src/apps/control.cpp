@@ -100,7 +100,9 @@ struct ControlService::Impl {
   bool last_accepted = false;
   std::string last_reason;
   std::uint64_t ticks = 0, invalid_states = 0, seq = 0;
-  std::uint64_t js_missed_in_run = 0, imu_missed_in_run = 0;
+  std::uint64_t js_missed_in_run = 0, imu_missed_in_run = 0, cmd_offered_missed_in_run = 0;
+  bool window_open = false;  // --stats-after: counters at its start
+  std::uint64_t window_js = 0, window_imu = 0, window_cmd_offered = 0, window_ticks = 0;
   dds::RateLimitedLog invalid_log;
 };
 
@@ -162,8 +164,16 @@ void ControlService::Impl::handle_joint_state(double now) {
     return;
   }
   if (first_js < 0.0) first_js = now;
+  if (!window_open && o.common.stats_after > 0.0 && now >= o.common.stats_after) {
+    window_open = true;
+    window_js = js_missed_in_run;
+    window_imu = imu_missed_in_run;
+    window_cmd_offered = cmd_offered_missed_in_run;
+    window_ticks = ticks;
+  }
   last_js = now;
   js_missed_in_run = js_reader.status().deadline_missed;  // misses followed by data: not the shutdown tail
+  cmd_offered_missed_in_run = cmd_writer.status().deadline_missed;
   const std::int64_t stamp_ns = dds::to_nanoseconds(js.header().stamp()).count();
   double dt = last_stamp_ns < 0 ? period : 1e-9 * static_cast<double>(stamp_ns - last_stamp_ns);
   if (!(dt > 0.0) || dt > 10.0 * period) dt = period;  // clock jump or restart of the gateway
@@ -262,11 +272,16 @@ int ControlService::Impl::run() {
   publish_gait_state();
   // Deadline misses up to the last sample received: the misses after a peer's shutdown are not
   // misses of the run. The totals include them.
-  const nlohmann::json j = {{"ticks", ticks}, {"invalid_joint_states", invalid_states}, {"ik_failures", core.ik_failures()},
+  nlohmann::json j = {{"ticks", ticks}, {"invalid_joint_states", invalid_states}, {"ik_failures", core.ik_failures()},
                             {"joint_state_deadline_missed", js_missed_in_run}, {"imu_deadline_missed", imu_missed_in_run},
                             {"joint_state_deadline_missed_total", js_reader.status().deadline_missed},
                             {"joint_state_samples_lost", js_reader.status().samples_lost}, {"cycles", core.gait().cycles()},
-                            {"command_deadline_offered_missed", cmd_writer.status().deadline_missed}};
+                            {"command_deadline_offered_missed", cmd_offered_missed_in_run},
+                            {"command_deadline_offered_missed_total", cmd_writer.status().deadline_missed}};
+  if (window_open)
+    j["window"] = {{"from_s", o.common.stats_after}, {"ticks", ticks - window_ticks},
+                   {"joint_state_deadline_missed", js_missed_in_run - window_js}, {"imu_deadline_missed", imu_missed_in_run - window_imu},
+                   {"command_deadline_offered_missed", cmd_offered_missed_in_run - window_cmd_offered}};
   write_summary(o.common, j.dump());
   spdlog::info("control: {} ticks, {} invalid joint states, {} IK failures", ticks, invalid_states, core.ik_failures());
   return kExitOk;

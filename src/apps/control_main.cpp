@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   o.common.identity = "control";
   std::string controller = "fuzzy";
   add_common_options(app, o.common);
+  add_stats_window_option(app, o.common);
   app.add_option("--controller", controller, "none | linear-small | linear-large | fuzzy (a GaitCommand may switch it)")
       ->capture_default_str()->check(CLI::IsMember({"none", "linear-small", "linear-large", "fuzzy"}));
   app.add_option("--fuzzy", o.fuzzy_file, "Fuzzy rule base, fuzzylite FLL [default: config/fuzzy_pd.fll]");

@@ -95,6 +95,13 @@ struct GatewayService::Impl {
   std::uint64_t last_command_seq = 0;  // JointCommand.seq of the newest one used
   std::uint64_t commands_superseded = 0, commands_lost = 0;
   std::uint64_t command_missed_in_run = 0;
+  // Counters at --stats-after (the summary's "window": steady state, start-up excluded).
+  struct Counts {
+    std::uint64_t lost = 0, superseded = 0, deadline_missed = 0, overruns = 0, state_deadline_offered = 0;
+  };
+  Counts counts() const;
+  bool window_open = false;
+  Counts window_start;
   std::string last_invalid;
   hw::HwResult last_read = hw::HwResult::kOk;
   bool faulted = false;     // the backend reports a fault: hold the last safe goal
@@ -134,6 +141,16 @@ void GatewayService::Impl::take_commands(double now_wall) {
   last_command_wall = now_wall;
   answered_seq = cmd.state_seq();
   latency.answered(cmd.state_seq(), info.reception_timestamp.to_ns());
+}
+
+GatewayService::Impl::Counts GatewayService::Impl::counts() const {
+  Counts c;
+  c.lost = commands_lost;
+  c.superseded = commands_superseded;
+  c.deadline_missed = command_missed_in_run;
+  c.overruns = loop != nullptr ? loop->stats().overruns : 0;
+  c.state_deadline_offered = js_writer.status().deadline_missed;
+  return c;
 }
 
 void GatewayService::Impl::choose_targets(double now_wall) {
@@ -311,6 +328,10 @@ int GatewayService::Impl::run() {
     if (stopping.load()) break;
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     take_commands(wall);
+    if (!window_open && o.common.stats_after > 0.0 && wall >= o.common.stats_after) {
+      window_open = true;
+      window_start = counts();
+    }
     choose_targets(wall);
     safety.apply(targets, T);
     const hw::HwResult w = hw->write(targets);
@@ -346,6 +367,15 @@ int GatewayService::Impl::run() {
                       {"latency_count", latency.count()}, {"latency_p50_us", latency.percentile_us(50)},
                       {"latency_p99_us", latency.percentile_us(99)}, {"latency_max_us", latency.max_us()},
                       {"backend_errors", hw_errors}, {"lockstep", o.lockstep}, {"period_ms", o.common.period_ms}};
+  j["state_deadline_offered_missed"] = js_writer.status().deadline_missed;
+  if (window_open) {
+    const Counts end = counts();
+    j["window"] = {{"from_s", o.common.stats_after}, {"commands_lost", end.lost - window_start.lost},
+                   {"commands_superseded", end.superseded - window_start.superseded},
+                   {"command_deadline_missed", end.deadline_missed - window_start.deadline_missed},
+                   {"overruns", end.overruns - window_start.overruns},
+                   {"state_deadline_offered_missed", end.state_deadline_offered - window_start.state_deadline_offered}};
+  }
   write_summary(o.common, j.dump());
   spdlog::info("gateway: {} cycles, {} overruns, work p99 {:.2f} ms; {} commands ({} invalid); latency p50 {:.0f} us p99 {:.0f} us max {:.0f} us",
                cs.cycles, cs.overruns, cs.p99_ms, commands, invalid_commands, latency.percentile_us(50),

@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   o.common.identity = "gateway";
   BackendChoice b;
   add_common_options(app, o.common);
+  add_stats_window_option(app, o.common);
   add_backend_options(app, b);
   app.add_flag("--lockstep", o.lockstep, "Advance the backend one period per joint command (sim: deterministic, faster than real time)");
   app.add_option("--safe-timeout", o.safe_timeout, "Seconds without joint commands before the safe state")->capture_default_str()->check(CLI::Range(0.05, 60.0));

@@ -24,6 +24,14 @@ void add_common_options(CLI::App& app, CommonOptions& o) {
              "4 timed out waiting for a peer, 64 bad command line.");
 }
 
+void add_stats_window_option(CLI::App& app, CommonOptions& o) {
+  app.add_option("--stats-after", o.stats_after,
+                 "Summary: also count deadline misses and lost commands from S seconds after start on (start-up and "
+                 "discovery excluded), as \"window\"")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e6));
+}
+
 void finish_common_options(CommonOptions& o) {
   if (o.qos_file.empty()) o.qos_file = HEXAPOD_DEFAULT_QOS_FILE;
   if (o.robot_file.empty()) o.robot_file = HEXAPOD_DEFAULT_ROBOT_FILE;

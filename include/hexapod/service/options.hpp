@@ -24,6 +24,7 @@ struct CommonOptions {
   double period_ms = 20.0;          // loop period; deadlines scale with period_ms / 20
   std::string log_level = "info";
   std::string summary_file;         // JSON summary written on exit (for benchmarks and tests)
+  double stats_after = 0.0;         // s; > 0: the summary also counts misses from then on ("window")
   std::string secure_dir;           // DDS-Security files (scripts/make-certs.sh); empty: off
   std::string identity;             // certificate in secure_dir; each main sets its role first
 
@@ -36,6 +37,8 @@ struct CommonOptions {
 // Adds --namespace --qos --profile --robot --duration --period-ms --log-level --summary --secure
 // --identity.
 void add_common_options(CLI::App& app, CommonOptions& o);
+// Adds --stats-after (the services' summaries: a steady-state window after start-up).
+void add_stats_window_option(CLI::App& app, CommonOptions& o);
 // Fills defaults, validates, applies the log level. Throws CLI::ValidationError on bad values.
 void finish_common_options(CommonOptions& o);
 
