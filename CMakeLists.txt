@@ -12,6 +12,7 @@ endif()
 option(HEXAPOD_WERROR "Treat warnings as errors (on in scripts/test.sh and CI)" OFF)
 option(HEXAPOD_BUILD_TESTS "Build the tests" ON)
 option(HEXAPOD_BUILD_BENCH "Build the benchmarks" ON)
+option(HEXAPOD_UNIT_TESTS_ONLY "Only the pure unit tests (core, fuzzy, hw), as the container build stage runs" OFF)
 
 # Warnings for our own targets only (generated DDS code gets none).
 add_library(hexapod_warnings INTERFACE)

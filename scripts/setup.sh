@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Installs the Debian packages listed in scripts/debian-packages.txt that are missing.
+# Installs the Debian packages listed in scripts/debian-packages.txt (build and tests) and
+# scripts/debian-container-tools.txt (the image smoke test) that are missing.
 # Idempotent: with everything installed it only checks and returns.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-mapfile -t wanted < <(grep -v -e '^#' -e '^[[:space:]]*$' "$here/debian-packages.txt")
+mapfile -t wanted < <(cat "$here/debian-packages.txt" "$here/debian-container-tools.txt" | grep -v -e '^#' -e '^[[:space:]]*$')
 missing=()
 for p in "${wanted[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,5 +1,9 @@
 # One test executable per area; system tests start real processes.
 include(GoogleTest)
-foreach(area core fuzzy hw idl dds dynamixel sim system experiment interop)
+set(areas core fuzzy hw idl dds dynamixel sim system experiment interop)
+if(HEXAPOD_UNIT_TESTS_ONLY)
+  set(areas core fuzzy hw)  # no processes, devices or DDS: quick, and safe inside an image build
+endif()
+foreach(area IN LISTS areas)
   add_subdirectory(${area})
 endforeach()

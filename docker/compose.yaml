@@ -1,0 +1,68 @@
+# hexapod-dds on the robot's board (docker/README.md). From the repository root:
+#   docker compose -f docker/compose.yaml --profile robot up -d              real robot
+#   docker compose -f docker/compose.yaml --profile robot --profile monitor up -d   ... and a monitor
+#   docker compose -f docker/compose.yaml --profile sim up                   simulated robot
+# Host network and host IPC: Fast DDS's shared-memory transport then works between the containers
+# and with tools on the host. HEXAPOD_PROFILE=hexapod_participant_udp turns shared memory off.
+# qos/ and config/ are mounted: edit them and `docker compose restart`, no rebuild.
+name: hexapod
+
+x-service: &service
+  image: ${HEXAPOD_IMAGE:-hexapod-dds:latest}
+  build:
+    context: ..
+    dockerfile: docker/Dockerfile
+  network_mode: host
+  ipc: host
+  restart: unless-stopped
+  environment:
+    ROS_DOMAIN_ID: ${ROS_DOMAIN_ID:-0}
+    HEXAPOD_NAMESPACE: ${HEXAPOD_NAMESPACE:-hexapod}
+    HEXAPOD_PROFILE: ${HEXAPOD_PROFILE:-hexapod_participant}
+    HEXAPOD_QOS_FILE: /opt/hexapod/qos/hexapod_qos.xml
+    HEXAPOD_ROBOT_FILE: /opt/hexapod/config/robot.yaml
+    HEXAPOD_FUZZY_FILE: /opt/hexapod/config/fuzzy_pd.fll
+  volumes:
+    - ../qos:/opt/hexapod/qos:ro
+    - ../config:/opt/hexapod/config:ro
+  # The services try SCHED_FIFO (gateway 50, control 49); as the image's non-root user they may
+  # only with an RLIMIT_RTPRIO that high. Without it they run at normal priority and log it.
+  ulimits:
+    rtprio: 50
+  stop_grace_period: 5s  # the gateway moves to the safe pose on SIGTERM (at most 1 s)
+
+services:
+  # --- the real robot: Dynamixel bus on /dev/ttyUSB0, JY-901 through the Arduino on /dev/ttyACM0 ---
+  gateway:
+    <<: *service
+    profiles: [robot]
+    command: [gateway, --backend, dynamixel, --servo-port, /dev/ttyUSB0, --imu-port, /dev/ttyACM0,
+              --period-ms, "40"]
+    devices:
+      - ${HEXAPOD_SERVO_DEVICE:-/dev/ttyUSB0}:/dev/ttyUSB0
+      - ${HEXAPOD_IMU_DEVICE:-/dev/ttyACM0}:/dev/ttyACM0
+    # The image's user is in the image's dialout (gid 20, Debian's); a host whose serial devices
+    # belong to another gid sets DIALOUT_GID to it.
+    group_add:
+      - "${DIALOUT_GID:-20}"
+  control:
+    <<: *service
+    profiles: [robot]
+    command: [control, --controller, fuzzy, --period-ms, "40"]
+
+  # --- the whole stack with the simulated robot (MuJoCo, real time, 50 Hz) ------------------------
+  gateway-sim:
+    <<: *service
+    profiles: [sim]
+    command: [gateway, --backend, sim, --slope-deg, "${HEXAPOD_SLOPE_DEG:-0}"]
+  control-sim:
+    <<: *service
+    profiles: [sim]
+    command: [control, --controller, fuzzy]
+
+  # --- optional: a monitor that logs one JSON view of every topic every 5 s -----------------------
+  monitor:
+    <<: *service
+    profiles: [monitor]
+    restart: "no"
+    command: [monitor, --json, --refresh, "5"]
