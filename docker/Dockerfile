@@ -7,9 +7,11 @@
 FROM debian:bookworm-slim AS build
 ARG DEBIAN_FRONTEND=noninteractive
 # The one package list, up to its image marker (the rest is for the full test suite and fuzzing).
+# man1 must exist for the JRE of fastddsgen to configure: slim images drop /usr/share/man.
 COPY scripts/debian-packages.txt /tmp/
 RUN sed '/^# ---- end of the image build stage/q' /tmp/debian-packages.txt \
       | grep -v -e '^#' -e '^[[:space:]]*$' > /tmp/build-packages \
+ && mkdir -p /usr/share/man/man1 \
  && apt-get update \
  && xargs -a /tmp/build-packages apt-get install -y --no-install-recommends \
  && rm -rf /var/lib/apt/lists/*
@@ -32,7 +34,7 @@ COPY scripts/debian-runtime-packages.txt /tmp/
 RUN apt-get update \
  && grep -v -e '^#' -e '^[[:space:]]*$' /tmp/debian-runtime-packages.txt \
       | xargs apt-get install -y --no-install-recommends \
- && rm -rf /var/lib/apt/lists/* /tmp/debian-runtime-packages.txt
+ && apt-get clean && rm -rf /var/lib/apt/lists/* /tmp/debian-runtime-packages.txt
 # Non-root; dialout owns the serial devices (/dev/ttyUSB0 servo bus, /dev/ttyACM0 IMU).
 RUN useradd --system --uid 10001 --user-group --groups dialout --no-create-home \
       --home-dir /opt/hexapod --shell /usr/sbin/nologin hexapod

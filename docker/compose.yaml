@@ -29,7 +29,7 @@ x-service: &service
   # only with an RLIMIT_RTPRIO that high. Without it they run at normal priority and log it.
   ulimits:
     rtprio: 50
-  stop_grace_period: 5s  # the gateway moves to the safe pose on SIGTERM (at most 1 s)
+  stop_grace_period: 10s  # on SIGTERM the gateway goes to the safe pose (1 s), then rest (3 s), torque off
 
 services:
   # --- the real robot: Dynamixel bus on /dev/ttyUSB0, JY-901 through the Arduino on /dev/ttyACM0 ---

@@ -2,28 +2,33 @@
 # Builds the image from the unmodified docker/Dockerfile without a Docker engine (buildah, chroot
 # isolation, a debootstrap'ed bookworm as debian:bookworm-slim), starts the gateway (sim) and
 # control inside it, and checks from the host that hexapod_monitor receives the robot's topics and
-# that hexapod_cmd stand and walk are accepted. Run as root; scripts/test.sh runs it after ctest.
+# that hexapod_cmd stand and walk are accepted. scripts/test.sh runs it after ctest.
 #   docker/smoke-test.sh [BUILD_DIR]      BUILD_DIR: the host build with hexapod_monitor/_cmd
 # Environment: HEXAPOD_CACHE_DIR (base rootfs cache, default ~/.cache/hexapod-dds),
 # HEXAPOD_IMAGE (default localhost/hexapod-dds:smoke), DEBIAN_MIRROR.
 # Exit: 0 passed, 1 a check failed, 2 the base or the image could not be built, 64 bad usage.
 set -euo pipefail
+# debootstrap and buildah's chroot isolation need root (as scripts/setup.sh, through sudo).
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo > /dev/null || { echo "smoke: FAILED: needs root or sudo" >&2; exit 64; }
+  exec sudo "$0" "$@"
+fi
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="$(cd "${1:-$root/build}" && pwd)" || exit 64
+rm -rf "$build_dir/docker-smoke" && mkdir -p "$build_dir/docker-smoke"
 apps="$build_dir/src/apps"
 cache="${HEXAPOD_CACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/hexapod-dds}"
 image="${HEXAPOD_IMAGE:-localhost/hexapod-dds:smoke}"
 mirror="${DEBIAN_MIRROR:-http://deb.debian.org/debian}"
 base_ref=docker.io/library/debian:bookworm-slim
 # Bump when the recipe of make_base changes: a cached rootfs of another recipe is rebuilt.
-recipe="v1 minbase bookworm, slim dpkg excludes, bookworm + updates + security sources"
-work="$(mktemp -d /tmp/hexapod-smoke.XXXXXX)"
+recipe="v2 minbase bookworm, slim dpkg and apt settings, bookworm + updates + security sources"
+work="$build_dir/docker-smoke"  # logs of the last run, kept for a failed CI run
 say() { printf 'smoke: %s\n' "$*"; }
 fail() { say "FAILED: $*"; exit "${2:-1}"; }
 for tool in buildah debootstrap flock python3; do
   command -v "$tool" > /dev/null || fail "$tool is missing (scripts/setup.sh installs it)" 2
 done
-[ "$(id -u)" -eq 0 ] || fail "needs root (debootstrap, buildah)" 64
 for exe in hexapod_monitor hexapod_cmd; do [ -x "$apps/$exe" ] || fail "no $apps/$exe (build first)" 64; done
 
 # --- phase timing ---------------------------------------------------------------------------------
@@ -59,7 +64,6 @@ cleanup() {
   if [ $rc -ne 0 ]; then
     for log in "$work"/*.log; do [ -f "$log" ] && { say "--- last lines of $(basename "$log")"; tail -n 40 "$log"; }; done
   fi
-  rm -rf "$work"
   say "phase times:"
   for line in "${phases[@]}"; do say "  $line"; done
   [ $rc -eq 0 ] && say "PASSED" || say "exit $rc"
@@ -69,7 +73,8 @@ trap cleanup EXIT
 trap 'exit 130' INT TERM
 
 # --- 1. the base rootfs (cached) ------------------------------------------------------------------
-# debootstrap minbase, made like Debian's bookworm-slim: no docs, man pages or locales, no apt lists.
+# debootstrap minbase, made like Debian's bookworm-slim: no docs, man pages or locales, no apt
+# lists or caches.
 make_base() {
   local dir="$work/rootfs"
   debootstrap --variant=minbase bookworm "$dir" "$mirror" > "$work/debootstrap.log" 2>&1 \
@@ -82,6 +87,14 @@ path-exclude /usr/share/info/*
 path-exclude /usr/share/locale/*
 path-include /usr/share/locale/locale.alias
 EOF
+  # As Debian's images: downloaded packages are deleted after each install, no translations.
+  cat > "$dir/etc/apt/apt.conf.d/docker-clean" << 'EOF'
+DPkg::Post-Invoke { "rm -f /var/cache/apt/archives/*.deb /var/cache/apt/archives/partial/*.deb /var/cache/apt/*.bin || true"; };
+APT::Update::Post-Invoke { "rm -f /var/cache/apt/archives/*.deb /var/cache/apt/archives/partial/*.deb /var/cache/apt/*.bin || true"; };
+Dir::Cache::pkgcache "";
+Dir::Cache::srcpkgcache "";
+EOF
+  echo 'Acquire::Languages "none";' > "$dir/etc/apt/apt.conf.d/docker-no-languages"
   find "$dir/usr/share/doc" -mindepth 1 -not -name copyright -not -type d -delete
   rm -rf "$dir"/usr/share/man/* "$dir"/usr/share/info/* "$dir"/var/cache/apt/archives/*.deb \
     "$dir"/var/cache/apt/*.bin "$dir"/var/lib/apt/lists/*
@@ -92,7 +105,8 @@ deb $mirror bookworm-updates main
 deb http://deb.debian.org/debian-security bookworm-security main
 EOF
   mkdir -p "$cache"
-  tar -C "$dir" -cf "$cache/bookworm-base.tar.tmp" . && rm -rf "$dir"
+  tar -C "$dir" -cf "$cache/bookworm-base.tar.tmp" .
+  rm -rf "$dir"
   mv "$cache/bookworm-base.tar.tmp" "$cache/bookworm-base.tar"
   printf '%s\n' "$recipe" > "$cache/bookworm-base.recipe"
 }
