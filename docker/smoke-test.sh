@@ -44,25 +44,38 @@ phase() {  # phase NAME: ends the running phase, starts NAME
 # --- clean-up, also on failure ----------------------------------------------------------------------
 ctr=""
 pids=()
+# Every process started in the container carries this variable: buildah run does not pass signals
+# on, and chroot isolation shares the host's PID namespace, so they are found through /proc.
+run_mark="HEXAPOD_SMOKE_RUN=$$-$RANDOM"
+marked() {
+  local e p
+  for e in /proc/[0-9]*/environ; do
+    p="${e#/proc/}"; p="${p%/environ}"
+    [ "$p" != $$ ] && { tr '\0' '\n' < "$e"; } 2> /dev/null | grep -qxF "$run_mark" && echo "$p"
+  done
+  return 0
+}
+stop_services() {
+  local left t
+  left="$(marked)"
+  [ -n "$left" ] && { kill -TERM $left 2> /dev/null || true; }
+  for t in 1 2 3 4 5 6 7 8 9 10; do  # the gateway's safe pose takes at most 1 s
+    left="$(marked)"; [ -z "$left" ] && break; sleep 0.5
+  done
+  [ -n "$left" ] && { say "killing services that ignored SIGTERM: $left"; kill -KILL $left 2> /dev/null || true; }
+  return 0
+}
 cleanup() {
-  local rc=$?
+  local rc=$? failed_in="${phase_name:-}"
   phase ""
-  for p in "${pids[@]}"; do kill -TERM "$p" 2> /dev/null || true; done
-  if [ -n "$ctr" ]; then
-    # Services still running in the container (chroot isolation shares the host's PID namespace).
-    local mnt
-    mnt="$(buildah mount "$ctr" 2> /dev/null || true)"
-    if [ -n "$mnt" ]; then
-      for proc in /proc/[0-9]*; do
-        [ "$(readlink "$proc/root" 2> /dev/null)" = "$mnt" ] && kill -KILL "${proc#/proc/}" 2> /dev/null
-      done
-      buildah umount "$ctr" > /dev/null 2>&1 || true
-    fi
-    buildah rm "$ctr" > /dev/null 2>&1 || true
-  fi
-  for p in "${pids[@]}"; do wait "$p" 2> /dev/null || true; done
+  stop_services
+  for p in "${pids[@]}"; do kill -TERM "$p" 2> /dev/null || true; wait "$p" 2> /dev/null || true; done
+  [ -n "$ctr" ] && { buildah rm "$ctr" > /dev/null 2>&1 || say "could not remove container $ctr"; }
+  [ -n "$(marked)" ] && { say "FAILED: processes of the container survived: $(marked)"; rc=1; }
   if [ $rc -ne 0 ]; then
-    for log in "$work"/*.log; do [ -f "$log" ] && { say "--- last lines of $(basename "$log")"; tail -n 40 "$log"; }; done
+    local logs=("$work"/gateway.log "$work"/control.log "$work"/monitor.log)
+    case "$failed_in" in base*) logs=("$work"/debootstrap.log) ;; image\ build*) logs=("$work"/bud.log) ;; esac
+    for log in "${logs[@]}"; do [ -f "$log" ] && { say "--- last lines of $log"; tail -n 40 "$log"; }; done
   fi
   say "phase times:"
   for line in "${phases[@]}"; do say "  $line"; done
@@ -136,7 +149,7 @@ fi
 # --- 2. the image, from the unmodified Dockerfile -------------------------------------------------
 phase "image build (buildah bud)"
 # docker format: the OCI image config has no HEALTHCHECK. --layers: unchanged steps are reused.
-buildah bud --pull=never --isolation chroot --format docker --layers -f "$root/docker/Dockerfile" \
+buildah bud --pull=never --isolation chroot --format docker --layers --force-rm -f "$root/docker/Dockerfile" \
   -t "$image" "$root" > "$work/bud.log" 2>&1 || fail "buildah bud failed" 2
 grep -E 'tests passed|tests failed' "$work/bud.log" | sed 's/^/  in-image ctest: /' || true
 
@@ -149,7 +162,7 @@ say "image $image: $size, user $user, healthcheck $health"
 [[ "$health" == *hexapod-healthcheck* ]] || fail "the image has no healthcheck"
 ctr="$(buildah from --pull-never "$image")"
 brun() { buildah run --isolation chroot "${run_env[@]}" "$ctr" -- "$@"; }
-run_env=()
+run_env=(--env "$run_mark")
 dev_pkgs="$(brun sh -c "dpkg-query -W -f='\${Package}\n' | grep -e '-dev\$' || true")"
 [ -z "$dev_pkgs" ] || fail "-dev packages in the runtime image: $dev_pkgs"
 brun id | grep -q 'groups=.*(dialout)' || fail "the image's user is not in dialout"
@@ -170,7 +183,7 @@ done
 # UDP on 127.0.0.1 only: chroot isolation shares the host's network but gives the container its
 # own /dev/shm, so Fast DDS's shared-memory transport would not reach the host.
 profile=hexapod_participant_loopback
-run_env=(--env "ROS_DOMAIN_ID=$domain" --env "HEXAPOD_PROFILE=$profile")
+run_env=(--env "$run_mark" --env "ROS_DOMAIN_ID=$domain" --env "HEXAPOD_PROFILE=$profile")
 say "domain $domain, profile $profile"
 brun hexapod-entrypoint gateway --backend sim --duration 120 > "$work/gateway.log" 2>&1 &
 pids+=($!)
@@ -198,7 +211,7 @@ for attempt in 1 2 3 4 5 6; do
   for p in "${pids[@]}"; do kill -0 "$p" 2> /dev/null || { cat "$work/check.txt"; fail "a service in the container exited"; }; done
 done
 cat "$work/check.txt"
-[ -n "$seen" ] || fail "hexapod_monitor on the host did not receive the robot's topics in 30 s"
+[ -n "$seen" ] || fail "hexapod_monitor on the host did not receive the robot's topics (6 runs of 5 s)"
 
 phase "healthcheck in the container"
 brun hexapod-healthcheck || fail "hexapod-healthcheck reports the running gateway unhealthy"
