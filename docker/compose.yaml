@@ -2,8 +2,8 @@
 #   docker compose -f docker/compose.yaml --profile robot up -d              real robot
 #   docker compose -f docker/compose.yaml --profile robot --profile monitor up -d   ... and a monitor
 #   docker compose -f docker/compose.yaml --profile sim up                   simulated robot
-# Host network and host IPC: Fast DDS's shared-memory transport then works between the containers
-# and with tools on the host. HEXAPOD_PROFILE=hexapod_participant_udp turns shared memory off.
+# Host network: the services talk UDP (the default profile) to each other, to tools on the host and
+# to other machines. Host IPC is there for HEXAPOD_PROFILE=hexapod_participant_shm (shared memory).
 # qos/ and config/ are mounted: edit them and `docker compose restart`, no rebuild.
 name: hexapod
 

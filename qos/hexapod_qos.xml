@@ -99,18 +99,6 @@
       </rtps>
     </participant>
 
-    <!-- UDPv4 only, no shared memory: containers that do not share the host's IPC namespace
-         (docker/README.md); same-host traffic then goes through the network stack. -->
-    <participant profile_name="hexapod_participant_udp">
-      <rtps>
-        <name>hexapod_udp</name>
-        <userTransports>
-          <transport_id>hexapod_udpv4</transport_id>
-        </userTransports>
-        <useBuiltinTransports>false</useBuiltinTransports>
-      </rtps>
-    </participant>
-
     <!-- UDP on 127.0.0.1 only, no SHM: tests (no /dev/shm leftovers, no traffic off the host) and
          interoperability with a Cyclone participant restricted to loopback (PLATFORM.md). -->
     <participant profile_name="hexapod_participant_loopback">
