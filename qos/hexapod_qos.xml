@@ -120,8 +120,8 @@
       </rtps>
     </participant>
 
-    <!-- As hexapod_participant_loopback plus shared memory, the default profile's same-host path
-         without traffic off the host: the kill -9 test (tests/system/test_kill_storm.cpp) checks that
+    <!-- As hexapod_participant_loopback plus shared memory, hexapod_participant_shm's same-host
+         path without traffic off the host: the kill -9 test (tests/system/test_kill_storm.cpp) checks that
          killed services leave no /dev/shm files behind. Use it for every participant: one on
          hexapod_participant_loopback (UDP only) discovered only some of them. -->
     <participant profile_name="hexapod_participant_loopback_shm">

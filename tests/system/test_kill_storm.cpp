@@ -221,7 +221,7 @@ class KillStorm : public RobotFixture {
   std::unique_ptr<dds::Reader<sensor_msgs::msg::JointState>> states_;
 };
 
-// Shared memory between the services, as the default profile has on one host, for every
+// Shared memory between the services, as hexapod_participant_shm has on one host, for every
 // participant (one on UDP only discovered only some of them).
 class KillStormSharedMemory : public KillStorm {
  protected:
