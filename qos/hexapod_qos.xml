@@ -20,7 +20,8 @@
   RELIABLE + TRANSIENT_LOCAL, a default reader BEST_EFFORT + VOLATILE). Pitfalls (PLATFORM.md):
   <historyQos> belongs under <topic>, and one wrong element makes the whole file fail to load.
   Data-sharing is off: our types have unbounded sequences, so they could not use it anyway.
-  Resource limits are left unlimited (Fast DDS and ROS 2 agree on that default).
+  Resource limits are left unlimited (Fast DDS and ROS 2 agree on that default), except for the
+  KEEP_ALL endpoints (gait commands, the stability recorder), which are bounded.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -257,9 +258,54 @@
       </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
+    <!-- gait_command from a tool that must not lose a command of a burst (tests/reliability:
+         hexapod_storm): KEEP_ALL, at most 256 unacknowledged; write() blocks up to
+         max_blocking_time when the control service falls behind, and fails after it. -->
+    <data_writer profile_name="gait_command_queue_writer">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>256</max_samples_per_instance>
+          <allocated_samples>32</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline><period>DURATION_INFINITY</period></deadline>
+        <latencyBudget><duration><sec>0</sec><nanosec>0</nanosec></duration></latencyBudget>
+        <lifespan><duration>DURATION_INFINITY</duration></lifespan>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>DURATION_INFINITY</lease_duration>
+        </liveliness>
+        <ownership><kind>SHARED</kind></ownership>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <!-- KEEP_ALL, bounded: every command that arrives is processed, in order, and none is
+         overwritten by the next one (a command storm is answered command by command). When 256
+         wait unprocessed, the reader accepts no more and the writer resends them later (reliable
+         flow control), so memory stays bounded whatever a writer does. -->
     <data_reader profile_name="gait_command_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>256</max_samples_per_instance>
+          <allocated_samples>32</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
@@ -310,6 +356,68 @@
     <data_reader profile_name="state_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline><period>DURATION_INFINITY</period></deadline>
+        <latencyBudget><duration><sec>0</sec><nanosec>0</nanosec></duration></latencyBudget>
+        <lifespan><duration>DURATION_INFINITY</duration></lifespan>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>DURATION_INFINITY</lease_duration>
+        </liveliness>
+        <ownership><kind>SHARED</kind></ownership>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
+    <!-- stability: control -> monitors and recorders, every period. As state_writer, but the
+         writer keeps the last 50 samples (1 s at 50 Hz): a reliable reader that lost a packet gets
+         it resent for that long (repairs take a heartbeat period, 100 ms), and a recorder that
+         joins within 1 s of the start gets the whole run. Never blocks the control loop. -->
+    <data_writer profile_name="stability_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline><period>DURATION_INFINITY</period></deadline>
+        <latencyBudget><duration><sec>0</sec><nanosec>0</nanosec></duration></latencyBudget>
+        <lifespan><duration>DURATION_INFINITY</duration></lifespan>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>DURATION_INFINITY</lease_duration>
+        </liveliness>
+        <ownership><kind>SHARED</kind></ownership>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <!-- hexapod_monitor with a recording file: every stability sample, none overwritten (KEEP_ALL). At most
+         1000 (20 s at 50 Hz) wait to be written; beyond that the reader refuses samples, the
+         writer resends from its last 50, and what it no longer holds is counted as lost. -->
+    <data_reader profile_name="stability_record_reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>1000</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <mutex>
 
 #include <nlohmann/json.hpp>
@@ -22,6 +23,16 @@ using Clock = std::chrono::steady_clock;
 namespace profiles = dds::profiles;
 namespace topics = dds::topics;
 
+// The kind of a rejection: its reason without the values ("period 9 s outside [..]" -> "period"),
+// so the summary counts a bounded set of kinds whatever the commands carry.
+std::string reason_kind(const std::string& why) {
+  std::size_t end = why.find_first_of("0123456789([:-");
+  end = std::min(end, why.find(" of leg"));
+  std::string k = why.substr(0, end);
+  while (!k.empty() && (k.back() == ' ' || k.back() == ',')) k.pop_back();
+  return k;
+}
+
 }  // namespace
 
 struct ControlService::Impl {
@@ -33,7 +44,7 @@ struct ControlService::Impl {
         gait_reader(dds.create_reader<hexapod_msgs::msg::GaitCommand>(topics::kGaitCommand, profiles::kGaitCommand.reader)),
         diag_reader(dds.create_reader<diagnostic_msgs::msg::DiagnosticArray>(topics::kDiagnostics, profiles::kDiagnostics.reader)),
         cmd_writer(dds.create_writer<hexapod_msgs::msg::JointCommand>(topics::kJointCommands, profiles::kCommandStream.writer)),
-        stability_writer(dds.create_writer<hexapod_msgs::msg::StabilityState>(topics::kStability, profiles::kState.writer)),
+        stability_writer(dds.create_writer<hexapod_msgs::msg::StabilityState>(topics::kStability, profiles::kStability.writer)),
         gait_writer(dds.create_writer<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.writer)) {
     waiter.attach(gait_reader);
     cmd.position().assign(kJoints, 0.0);
@@ -101,7 +112,10 @@ struct ControlService::Impl {
   std::string last_reason;
   std::uint64_t ticks = 0, invalid_states = 0, seq = 0;
   std::uint64_t js_missed_in_run = 0, imu_missed_in_run = 0;
-  dds::RateLimitedLog invalid_log;
+  std::uint64_t stability_published = 0;
+  std::uint64_t commands_received = 0, commands_accepted = 0;
+  std::map<std::string, std::uint64_t> rejected_by_kind;  // bounded: reason_kind() drops the values
+  dds::RateLimitedLog invalid_log, rejected_log;
 };
 
 void ControlService::Impl::publish_gait_state() {
@@ -142,8 +156,14 @@ void ControlService::Impl::handle_gait_commands() {
     last_command_id = c.data.command_id();
     last_accepted = why.empty();
     last_reason = why;
-    if (last_accepted) spdlog::info("control: command {} ({}) accepted", last_command_id, to_string(req.type));
-    else spdlog::warn("control: command {} rejected: {}", last_command_id, why);
+    ++commands_received;
+    if (last_accepted) {
+      ++commands_accepted;
+      spdlog::info("control: command {} ({}) accepted", last_command_id, to_string(req.type));
+    } else {
+      ++rejected_by_kind[reason_kind(why)];
+      rejected_log.warn("control: command " + std::to_string(last_command_id) + " rejected: " + why);  // a storm must not flood the log
+    }
   }
   publish_gait_state();
 }
@@ -178,7 +198,7 @@ void ControlService::Impl::handle_joint_state(double now) {
   cmd.seq(++seq);
   cmd_writer.write(cmd);
   fill_stability(s, js.header().stamp(), stability);
-  stability_writer.write(stability);
+  if (stability_writer.write(stability)) ++stability_published;
   if (core.gait().phase() != last_phase) publish_gait_state();
 }
 
@@ -260,13 +280,20 @@ int ControlService::Impl::run() {
   std::lock_guard<std::mutex> lock(mutex);
   ticking = false;  // no tick after the last GaitState
   publish_gait_state();
+  // Recorders get the last samples before the writers go (bounded: a dead reader does not hold us).
+  stability_writer.entity()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500'000'000));
+  std::uint64_t rejected = 0;
+  for (const auto& [kind, n] : rejected_by_kind) rejected += n;
   // Deadline misses up to the last sample received: the misses after a peer's shutdown are not
   // misses of the run. The totals include them.
   const nlohmann::json j = {{"ticks", ticks}, {"invalid_joint_states", invalid_states}, {"ik_failures", core.ik_failures()},
                             {"joint_state_deadline_missed", js_missed_in_run}, {"imu_deadline_missed", imu_missed_in_run},
                             {"joint_state_deadline_missed_total", js_reader.status().deadline_missed},
                             {"joint_state_samples_lost", js_reader.status().samples_lost}, {"cycles", core.gait().cycles()},
-                            {"command_deadline_offered_missed", cmd_writer.status().deadline_missed}};
+                            {"command_deadline_offered_missed", cmd_writer.status().deadline_missed},
+                            {"stability_published", stability_published},
+                            {"gait_commands", {{"received", commands_received}, {"accepted", commands_accepted},
+                                               {"rejected", rejected}, {"rejected_by_kind", rejected_by_kind}}}};
   write_summary(o.common, j.dump());
   spdlog::info("control: {} ticks, {} invalid joint states, {} IK failures", ticks, invalid_states, core.ik_failures());
   return kExitOk;

@@ -54,17 +54,21 @@ class RawTerminal {
 
 void record_header(std::FILE* f) {
   std::fprintf(f, "stamp_s,margin_m,cog_x_m,cog_y_m,cog_z_m,proj_x_m,proj_y_m,ideal_x_m,ideal_y_m,e_x_m,e_y_m,"
-                  "delta_theta_x_rad,delta_theta_y_rad,phase,supporting_set,controller,statically_stable\n");
+                  "delta_theta_x_rad,delta_theta_y_rad,phase,supporting_set,controller,statically_stable,seq\n");
 }
 
-void record(std::FILE* f, const hexapod_msgs::msg::StabilityState& s) {
+// seq: the writer's sequence number of the sample, contiguous for one control service, so a gap
+// in the file is a lost sample.
+void record(std::FILE* f, const hexapod_msgs::msg::StabilityState& s, std::uint64_t seq) {
   namespace dds = hexapod::dds;
-  std::fprintf(f, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u,%u,%d\n",
+  std::fprintf(f, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u,%u,%d,%llu\n",
                1e-9 * static_cast<double>(dds::to_nanoseconds(s.header().stamp()).count()), s.stability_margin(),
                s.cog().x(), s.cog().y(), s.cog().z(), s.cog_projection().x(), s.cog_projection().y(), s.ideal_cog().x(),
                s.ideal_cog().y(), s.e_x(), s.e_y(), s.delta_theta_x(), s.delta_theta_y(), s.phase(), s.supporting_set(),
-               s.controller(), s.statically_stable() ? 1 : 0);
-  std::fflush(f);  // a killed monitor keeps every sample up to the last line
+               s.controller(), s.statically_stable() ? 1 : 0, static_cast<unsigned long long>(seq));
+  // One write(2) per line (the line fits the stdio buffer): a killed monitor leaves every sample
+  // up to the last complete line, and no torn line.
+  std::fflush(f);
 }
 
 }  // namespace
@@ -117,7 +121,8 @@ int main(int argc, char** argv) {
     auto js = ctx.create_reader<sensor_msgs::msg::JointState>(t::kJointStates, p::kSensorStream.reader);
     auto imu = ctx.create_reader<sensor_msgs::msg::Imu>(t::kImu, p::kSensorStream.reader);
     auto cmd = ctx.create_reader<hexapod_msgs::msg::JointCommand>(t::kJointCommands, p::kCommandStream.reader);
-    auto stab = ctx.create_reader<hexapod_msgs::msg::StabilityState>(t::kStability, p::kState.reader);
+    // Recording: a KEEP_ALL reader, so no sample is overwritten before it is written out.
+    auto stab = ctx.create_reader<hexapod_msgs::msg::StabilityState>(t::kStability, rec != nullptr ? p::kStability.reader : p::kState.reader);
     auto gait = ctx.create_reader<hexapod_msgs::msg::GaitState>(t::kGaitState, p::kState.reader);
     auto diag = ctx.create_reader<diagnostic_msgs::msg::DiagnosticArray>(t::kDiagnostics, p::kDiagnostics.reader);
     std::unique_ptr<dds::Writer<hexapod_msgs::msg::GaitCommand>> teleop_writer;
@@ -166,7 +171,7 @@ int main(int argc, char** argv) {
         st.have_imu = true;
       }
       for (const auto& s : stab_s) {
-        if (rec != nullptr) record(rec, s.data);
+        if (rec != nullptr) record(rec, s.data, dds::sequence_number(s.info));
         if (s.data.phase() >= 2 && s.data.phase() <= 4) st.min_margin = std::min(st.min_margin, s.data.stability_margin());
       }
       if (!stab_s.empty()) {

@@ -257,14 +257,16 @@ TEST(Profiles, GiveTheDocumentedQos) {
     hd::EndpointProfile profile;
     bool reliable;
     bool transient_local;
-    std::int32_t writer_depth, reader_depth;
+    std::int32_t writer_depth, reader_depth;  // 0: KEEP_ALL, bounded by resource limits
     std::chrono::nanoseconds writer_deadline, reader_deadline;  // 0: infinite
   };
   const Expect expectations[] = {
       {hd::profiles::kSensorStream, false, false, 1, 1, 2 * T, 3 * T},
       {hd::profiles::kCommandStream, false, false, 1, 4, 2 * T, 3 * T},
-      {hd::profiles::kGaitCommand, true, true, 1, 8, 0ns, 0ns},
+      {hd::profiles::kGaitCommand, true, true, 1, 0, 0ns, 0ns},
+      {{hd::profiles::kGaitCommandQueueWriter, hd::profiles::kGaitCommand.reader}, true, true, 0, 0, 0ns, 0ns},
       {hd::profiles::kState, true, true, 1, 1, 0ns, 0ns},
+      {hd::profiles::kStability, true, true, 50, 0, 0ns, 0ns},
       {hd::profiles::kDiagnostics, true, true, 1, 1, 0ns, 0ns},
   };
   int k = 0;
@@ -281,10 +283,10 @@ TEST(Profiles, GiveTheDocumentedQos) {
     EXPECT_EQ(rq.reliability().kind, reliability);
     EXPECT_EQ(wq.durability().kind, durability);
     EXPECT_EQ(rq.durability().kind, durability);
-    EXPECT_EQ(wq.history().kind, KEEP_LAST_HISTORY_QOS);
-    EXPECT_EQ(rq.history().kind, KEEP_LAST_HISTORY_QOS);
-    EXPECT_EQ(wq.history().depth, e.writer_depth);
-    EXPECT_EQ(rq.history().depth, e.reader_depth);
+    for (const auto& [q, depth] : {std::pair{wq.history(), e.writer_depth}, std::pair{rq.history(), e.reader_depth}}) {
+      EXPECT_EQ(q.kind, depth == 0 ? KEEP_ALL_HISTORY_QOS : KEEP_LAST_HISTORY_QOS);
+      EXPECT_TRUE(depth == 0 || q.depth == depth) << q.depth;
+    }
     const auto infinite = eprosima::fastrtps::c_TimeInfinite;
     if (e.writer_deadline == 0ns) {
       EXPECT_EQ(wq.deadline().period, infinite);
@@ -298,6 +300,17 @@ TEST(Profiles, GiveTheDocumentedQos) {
     EXPECT_EQ(wq.publish_mode().kind, eprosima::fastdds::dds::SYNCHRONOUS_PUBLISH_MODE);
     EXPECT_EQ(wq.data_sharing().kind(), eprosima::fastdds::dds::OFF);
   }
+}
+
+// KEEP_ALL endpoints are bounded: a storm or a stalled reader cannot grow memory without limit.
+TEST(Profiles, KeepAllEndpointsAreBounded) {
+  hd::Context context(loopback_options());
+  auto w = context.create_writer<std_msgs::msg::Header>("bounded_0", hd::profiles::kGaitCommandQueueWriter);
+  auto r = context.create_reader<std_msgs::msg::Header>("bounded_0", hd::profiles::kGaitCommand.reader);
+  auto rec = context.create_reader<std_msgs::msg::Header>("bounded_1", hd::profiles::kStability.reader);
+  EXPECT_EQ(w.entity()->get_qos().resource_limits().max_samples, 256);
+  EXPECT_EQ(r.entity()->get_qos().resource_limits().max_samples, 256);
+  EXPECT_EQ(rec.entity()->get_qos().resource_limits().max_samples, 1000);
 }
 
 TEST(Profiles, DeadlineScaleMultipliesOnlyTheDeadline) {

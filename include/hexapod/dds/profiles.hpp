@@ -23,10 +23,15 @@ inline constexpr std::string_view kParticipantLoopback = "hexapod_participant_lo
 inline constexpr EndpointProfile kSensorStream{"sensor_stream_writer", "sensor_stream_reader"};
 // joint_commands: best effort, volatile, keep last 1, deadline watched by the gateway.
 inline constexpr EndpointProfile kCommandStream{"command_stream_writer", "command_stream_reader"};
-// gait_command: reliable, transient local, keep last 1 (late joiners get the last command).
+// gait_command: reliable, transient local, keep last 1 (late joiners get the last command); the
+// reader keeps all (bounded), so every command that arrives is processed.
 inline constexpr EndpointProfile kGaitCommand{"gait_command_writer", "gait_command_reader"};
+// gait_command from a tool that must deliver every command of a burst: keep all, bounded.
+inline constexpr std::string_view kGaitCommandQueueWriter = "gait_command_queue_writer";
 // stability, gait_state: reliable, transient local, keep last 1.
 inline constexpr EndpointProfile kState{"state_writer", "state_reader"};
+// stability: as kState, the writer keeps 1 s of samples for repairs; the recorder's reader keeps all.
+inline constexpr EndpointProfile kStability{"stability_writer", "stability_record_reader"};
 // /diagnostics: reliable, transient local, keep last 1.
 inline constexpr EndpointProfile kDiagnostics{"diagnostics_writer", "diagnostics_reader"};
 }  // namespace profiles
