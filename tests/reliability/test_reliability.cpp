@@ -1,0 +1,282 @@
+// Reliability under load (issue 8): a command storm from another process, a soak of simulated
+// walking, and a recorder that loses no stability sample. Real processes over Fast DDS; figures
+// are printed so docs/reliability-load.md can quote them.
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "robot_fixture.hpp"
+
+namespace hexapod::system_test {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+using nlohmann::json;
+
+double env_or(const char* name, double fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' ? std::atof(v) : fallback;
+}
+
+// Resident set size of a process, KiB (VmRSS of /proc/PID/status); -1 if unreadable.
+long rss_kib(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::atol(line.c_str() + 6);
+  return -1;
+}
+
+json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return json::object();
+  return json::parse(in, nullptr, false);
+}
+
+// SIGINT and wait: the service writes its --summary on the way out.
+int stop(Child& c) {
+  c.signal(SIGINT);
+  return c.wait(std::chrono::seconds(15)).value_or(-1);
+}
+
+struct Csv {
+  std::vector<std::uint64_t> seq;
+  std::size_t bad_lines = 0;  // wrong number of fields
+  bool ends_with_newline = false;
+  std::string header;
+};
+
+// The recorder's file: header, then one line per sample, seq the last of 18 fields.
+Csv read_recording(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  Csv c;
+  c.ends_with_newline = !text.empty() && text.back() == '\n';
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, c.header);
+  while (std::getline(lines, line)) {
+    if (std::count(line.begin(), line.end(), ',') != 17) {
+      ++c.bad_lines;
+      continue;
+    }
+    c.seq.push_back(std::stoull(line.substr(line.rfind(',') + 1)));
+  }
+  return c;
+}
+
+std::size_t seq_gaps(const std::vector<std::uint64_t>& seq) {
+  std::size_t gaps = 0;
+  for (std::size_t i = 1; i < seq.size(); ++i) gaps += seq[i] != seq[i - 1] + 1 ? 1 : 0;
+  return gaps;
+}
+
+class Reliability : public RobotFixture {
+ protected:
+  // The gait phase a fresh GaitState reports (published at least once a second).
+  int current_phase() {
+    auto r = ctx_->create_reader<hexapod_msgs::msg::GaitState>(dds::topics::kGaitState, dds::profiles::kState.reader);
+    hexapod_msgs::msg::GaitState g;
+    const auto end = Clock::now() + std::chrono::seconds(3);
+    while (Clock::now() < end) {
+      if (r.take_latest(g)) return g.fault() ? -1 : g.phase();
+      std::this_thread::sleep_for(milliseconds(10));
+    }
+    return -2;
+  }
+  std::string path(const char* stem) const { return dds::test::temp_path(stem); }
+};
+
+// Deadline misses and losses both services count; all must be zero.
+void expect_no_miss_no_loss(const json& gw, const json& ctl) {
+  EXPECT_EQ(gw.value("overruns", -1), 0) << gw.dump();
+  EXPECT_EQ(gw.value("command_deadline_missed", -1), 0) << gw.dump();
+  EXPECT_EQ(gw.value("commands_missed", -1), 0) << gw.dump();
+  EXPECT_EQ(gw.value("command_samples_lost", -1), 0) << gw.dump();
+  EXPECT_EQ(gw.value("invalid_commands", -1), 0) << gw.dump();
+  EXPECT_EQ(ctl.value("joint_state_deadline_missed", -1), 0) << ctl.dump();
+  EXPECT_EQ(ctl.value("imu_deadline_missed", -1), 0) << ctl.dump();
+  EXPECT_EQ(ctl.value("command_deadline_offered_missed", -1), 0) << ctl.dump();
+  EXPECT_EQ(ctl.value("joint_state_samples_lost", -1), 0) << ctl.dump();
+}
+
+TEST_F(Reliability, CommandStormIsAnsweredCommandByCommand) {
+  const auto count = static_cast<std::uint64_t>(env_or("HEXAPOD_STORM_COUNT", 100000));
+  start_gateway({"--summary", path("gw.json")});
+  start_control({"--summary", path("ctl.json"), "--controller", "linear-small"});
+  ASSERT_EQ(cmd({"stand"}), 0);
+  ASSERT_EQ(cmd({"walk"}), 0);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const long rss_before = rss_kib(control_->pid());
+
+  auto args = common_args("hexapod_storm");
+  args[0] = HEXAPOD_STORM;
+  args.insert(args.end(), {"--count", std::to_string(count), "--summary", path("storm.json")});
+  const auto t0 = Clock::now();
+  Child storm(args, path("storm.err"), path("storm.out"));
+  std::vector<long> rss;  // control's RSS every 100 ms during the storm
+  std::optional<int> storm_rc;
+  while (!(storm_rc = storm.wait(milliseconds(0)))) {
+    rss.push_back(rss_kib(control_->pid()));
+    std::this_thread::sleep_for(milliseconds(100));
+  }
+  const double storm_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_EQ(*storm_rc, 0) << storm.stderr_text() << storm.stdout_text();
+  const long rss_after = rss_kib(control_->pid());
+  EXPECT_GE(current_phase(), 2);  // still walking (steps 2-4, no fault): no RELAX leaked
+  EXPECT_LE(current_phase(), 4);
+  ASSERT_EQ(stop(*control_), 0);
+  ASSERT_EQ(stop(*gateway_), 0);
+
+  const json s = read_json(path("storm.json"));
+  const json ctl = read_json(path("ctl.json"));
+  const json gw = read_json(path("gw.json"));
+  const json& g = ctl["gait_commands"];
+  const json& sent = s["sent_by_kind"];
+  // Every command of the storm reached the control service and nothing of the wrong namespace did
+  // (+2: stand and walk of hexapod_cmd).
+  EXPECT_EQ(g.value("received", 0ull), count + 2) << g.dump();
+  EXPECT_EQ(g.value("accepted", 0ull), sent.value("valid", 0ull) + 2) << g.dump() << s.dump();
+  EXPECT_EQ(g.value("rejected", 0ull), count - sent.value("valid", 0ull)) << g.dump();
+  // Each hostile kind rejected with its reason.
+  std::map<std::string, std::uint64_t> expected = {
+      {"walk parameters must be finite", sent.value("nan", 0ull) + sent.value("inf", 0ull)},
+      {"step leaves the workspace", sent.value("huge_length", 0ull)},
+      {"step_length", sent.value("negative_length", 0ull)},
+      {"step_height", sent.value("huge_height", 0ull)},
+      {"period", sent.value("bad_period", 0ull)},
+      {"unknown command", sent.value("unknown_command", 0ull)},
+      {"unknown controller", sent.value("unknown_controller", 0ull)}};
+  for (auto it = expected.begin(); it != expected.end();) it = it->second == 0 ? expected.erase(it) : std::next(it);
+  EXPECT_EQ(g["rejected_by_kind"].get<decltype(expected)>(), expected) << g.dump();
+  EXPECT_GT(s.value("wrong_namespace_sent", 0ull), 0u);
+  EXPECT_EQ(s.value("verdicts_wrong", -1), 0);
+  EXPECT_GT(s.value("verdicts_checked", 0), 10);
+  expect_no_miss_no_loss(gw, ctl);
+  // Memory flat: what the reader's bounded history allocates it does in the first tenth.
+  ASSERT_GE(rss.size(), 10u);
+  const long rss_settled = rss[rss.size() / 10];
+  EXPECT_LT(rss_after - rss_settled, 1024) << "KiB";
+  std::printf("storm: %llu commands in %.1f s (send %.1f s, %llu write retries), %llu wrong-namespace, %d verdicts checked\n"
+              "control RSS %ld KiB before, %ld at a tenth, %ld after (max %ld); gateway latency p99 %.0f us max %.0f us\n",
+              static_cast<unsigned long long>(count), storm_s, s.value("send_s", 0.0),
+              s.value("write_retries", 0ull), s.value("wrong_namespace_sent", 0ull), s.value("verdicts_checked", 0),
+              rss_before, rss_settled, rss_after, *std::max_element(rss.begin(), rss.end()),
+              gw.value("latency_p99_us", 0.0), gw.value("latency_max_us", 0.0));
+  std::printf("control summary: %s\ngateway summary: %s\n", ctl.dump().c_str(), gw.dump().c_str());
+}
+
+// Simulated walking in real time (HEXAPOD_SOAK_S seconds, default 45; scripts/soak.sh 600 for the
+// full 10 minutes). A short step (5 mm) keeps the robot on the simulated ground for 10 minutes.
+TEST_F(Reliability, SoakWalksWithFlatMemoryNoMissNoLoss) {
+  const double duration = env_or("HEXAPOD_SOAK_S", 45.0);
+  auto gargs = common_args("hexapod_gateway");
+  gargs.insert(gargs.end(), {"--backend", "sim", "--summary", path("gw.json")});
+  gateway_ = std::make_unique<Child>(gargs, path("gateway.err"));
+  start_control({"--summary", path("ctl.json")});
+  ASSERT_EQ(cmd({"stand"}), 0);
+  ASSERT_EQ(cmd({"walk", "--step-length", "0.005"}), 0);
+  const double warm_up = std::min(10.0, duration / 4);
+  struct Point { double t; long gw, ctl; };
+  std::vector<Point> pts;
+  const auto t0 = Clock::now();
+  for (double t = 0.0; t < duration; t = std::chrono::duration<double>(Clock::now() - t0).count()) {
+    pts.push_back({t, rss_kib(gateway_->pid()), rss_kib(control_->pid())});
+    std::this_thread::sleep_for(milliseconds(2000));
+  }
+  pts.push_back({duration, rss_kib(gateway_->pid()), rss_kib(control_->pid())});
+  const int phase = current_phase();
+  ASSERT_EQ(stop(*control_), 0) << control_->stderr_text();
+  ASSERT_EQ(stop(*gateway_), 0) << gateway_->stderr_text();
+  EXPECT_GE(phase, 2);
+  EXPECT_LE(phase, 4);
+  const json ctl = read_json(path("ctl.json"));
+  const json gw = read_json(path("gw.json"));
+  expect_no_miss_no_loss(gw, ctl);
+  EXPECT_GE(ctl.value("cycles", 0.0), duration / 1.6 - 3.0) << ctl.dump();  // walked the whole time
+  // Memory flat after the warm-up: growth from the warm-up sample to the end, and the least-squares
+  // slope over that span.
+  const auto settled = std::find_if(pts.begin(), pts.end(), [&](const Point& p) { return p.t >= warm_up; });
+  ASSERT_NE(settled, pts.end());
+  auto slope = [&](long Point::*f) {
+    double n = 0, st = 0, sv = 0, stt = 0, stv = 0;
+    for (auto it = settled; it != pts.end(); ++it) {
+      const double v = static_cast<double>((*it).*f);
+      n += 1; st += it->t; sv += v; stt += it->t * it->t; stv += it->t * v;
+    }
+    return 60.0 * (n * stv - st * sv) / (n * stt - st * st);  // KiB per minute
+  };
+  const long gw_growth = pts.back().gw - settled->gw, ctl_growth = pts.back().ctl - settled->ctl;
+  EXPECT_LT(gw_growth, 1024) << "KiB";
+  EXPECT_LT(ctl_growth, 1024) << "KiB";
+  std::printf("soak %.0f s: RSS gateway %ld -> %ld KiB (%+.1f KiB/min), control %ld -> %ld KiB (%+.1f KiB/min) after %.0f s warm-up\n"
+              "control summary: %s\ngateway summary: %s\n",
+              duration, settled->gw, pts.back().gw, slope(&Point::gw), settled->ctl, pts.back().ctl, slope(&Point::ctl),
+              warm_up, ctl.dump().c_str(), gw.dump().c_str());
+}
+
+// A recorder running the whole run has every sample the control service says it published.
+TEST_F(Reliability, RecorderGetsEveryStabilitySampleOfARun) {
+  const std::string csv = path("stability.csv");
+  Child monitor({bin("hexapod_monitor"), "--profile", "hexapod_participant_loopback", "--json", "--refresh", "1",
+                 "--duration", "16", "--record", csv},
+                path("monitor.err"), path("monitor.out"));
+  start_gateway({"--wait-subscribers", "2"});
+  start_control({"--duration", "8", "--summary", path("ctl.json")});
+  ASSERT_EQ(cmd({"stand"}), 0);
+  ASSERT_EQ(cmd({"walk"}), 0);
+  ASSERT_EQ(control_->wait(std::chrono::seconds(20)).value_or(-1), 0) << control_->stderr_text();
+  ASSERT_EQ(monitor.wait(std::chrono::seconds(20)).value_or(-1), 0) << monitor.stderr_text();
+  const json ctl = read_json(path("ctl.json"));
+  const Csv c = read_recording(csv);
+  const auto published = ctl.value("stability_published", 0ull);
+  EXPECT_GT(published, 200u);  // about 8 s at 50 Hz
+  EXPECT_EQ(c.bad_lines, 0u);
+  ASSERT_FALSE(c.seq.empty());
+  EXPECT_EQ(c.seq.front(), 1u);
+  EXPECT_EQ(c.seq.back(), published);
+  EXPECT_EQ(c.seq.size(), published);
+  EXPECT_EQ(seq_gaps(c.seq), 0u);
+  std::printf("recorder: %zu samples recorded of %llu published, seq %llu..%llu\n", c.seq.size(),
+              static_cast<unsigned long long>(published), static_cast<unsigned long long>(c.seq.front()),
+              static_cast<unsigned long long>(c.seq.back()));
+  ::unlink(csv.c_str());
+}
+
+// kill -9 of the recorder: the file is complete up to its last line, with no gap.
+TEST_F(Reliability, RecordingKilledWithSigkillIsCompleteUpToItsLastLine) {
+  const std::string csv = path("killed.csv");
+  Child monitor({bin("hexapod_monitor"), "--profile", "hexapod_participant_loopback", "--json", "--refresh", "1", "--record", csv},
+                path("monitor.err"), path("monitor.out"));
+  start_gateway({"--wait-subscribers", "2"});
+  start_control();
+  ASSERT_EQ(cmd({"stand"}), 0);
+  ASSERT_EQ(cmd({"walk"}), 0);
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  monitor.signal(SIGKILL);
+  ASSERT_EQ(monitor.wait(std::chrono::seconds(5)).value_or(-1), 128 + SIGKILL);
+  const Csv c = read_recording(csv);
+  EXPECT_NE(c.header.find(",seq"), std::string::npos) << c.header;
+  EXPECT_TRUE(c.ends_with_newline);  // no torn last line
+  EXPECT_EQ(c.bad_lines, 0u);
+  EXPECT_GT(c.seq.size(), 100u);
+  EXPECT_EQ(seq_gaps(c.seq), 0u);
+  std::printf("killed recorder: %zu complete lines, seq %llu..%llu, no gap\n", c.seq.size(),
+              static_cast<unsigned long long>(c.seq.empty() ? 0 : c.seq.front()),
+              static_cast<unsigned long long>(c.seq.empty() ? 0 : c.seq.back()));
+  ::unlink(csv.c_str());
+}
+
+}  // namespace
+}  // namespace hexapod::system_test
