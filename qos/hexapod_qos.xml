@@ -265,9 +265,9 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>256</max_samples>
+          <max_samples>64</max_samples>
           <max_instances>1</max_instances>
-          <max_samples_per_instance>256</max_samples_per_instance>
+          <max_samples_per_instance>64</max_samples_per_instance>
           <allocated_samples>32</allocated_samples>
         </resourceLimitsQos>
       </topic>

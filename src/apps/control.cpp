@@ -46,7 +46,9 @@ struct ControlService::Impl {
         cmd_writer(dds.create_writer<hexapod_msgs::msg::JointCommand>(topics::kJointCommands, profiles::kCommandStream.writer)),
         stability_writer(dds.create_writer<hexapod_msgs::msg::StabilityState>(topics::kStability, profiles::kStability.writer)),
         gait_writer(dds.create_writer<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.writer)) {
-    waiter.attach(gait_reader);
+    // Gait commands do not wake the loop: run() takes them once per period, so a command storm
+    // costs a bounded batch per period (the reader holds at most 256) and no wake-ups; the waiter
+    // only paces run() and wakes it on stop().
     cmd.position().assign(kJoints, 0.0);
     js.name().reserve(kJoints);
     js.position().reserve(kJoints);
@@ -65,7 +67,7 @@ struct ControlService::Impl {
   }
   void on_joint_state();
   int run();
-  void handle_gait_commands();
+  void handle_gait_commands(double now);
   void handle_joint_state(double now);
   void watch_sensors(double now);
   void watch_gateway();
@@ -100,6 +102,8 @@ struct ControlService::Impl {
   double period = 0.02;
   Clock::time_point t0 = Clock::now();
   double first_js = -1.0, last_js = -1.0, last_imu = -1.0, last_gait_state = -1.0;
+  double last_verdict = -1.0;   // when a verdict was last published
+  bool verdict_pending = false;  // a verdict not yet published (a burst: at most one per period)
   std::int64_t last_stamp_ns = -1;
   double gamma = 0.0, beta = 0.0;
   const char* sensor_fault = nullptr;  // non-null while data is missing
@@ -119,6 +123,7 @@ struct ControlService::Impl {
 };
 
 void ControlService::Impl::publish_gait_state() {
+  verdict_pending = false;
   gait.header().stamp(dds::ros_now());
   gait.phase(static_cast<std::uint8_t>(core.gait().phase()));
   gait.cycle_count(core.gait().cycles());
@@ -133,9 +138,17 @@ void ControlService::Impl::publish_gait_state() {
   last_phase = core.gait().phase();
 }
 
-void ControlService::Impl::handle_gait_commands() {
+// Verdicts go out at once, but at most one GaitState per loop period carrying the latest: a storm
+// of commands costs the loop one publication per period, not one per command (all are counted).
+void ControlService::Impl::handle_gait_commands(double now) {
   gait_commands.clear();
-  if (gait_reader.take_all(gait_commands) == 0) return;
+  if (gait_reader.take_all(gait_commands) == 0) {
+    if (verdict_pending && now - last_verdict >= period) {
+      last_verdict = now;
+      publish_gait_state();
+    }
+    return;
+  }
   for (const auto& c : gait_commands) {
     GaitRequest req;
     std::string why = decode_gait_command(c.data, req);
@@ -165,7 +178,11 @@ void ControlService::Impl::handle_gait_commands() {
       rejected_log.warn("control: command " + std::to_string(last_command_id) + " rejected: " + why);  // a storm must not flood the log
     }
   }
-  publish_gait_state();
+  verdict_pending = true;
+  if (now - last_verdict >= period) {
+    last_verdict = now;
+    publish_gait_state();
+  }
 }
 
 void ControlService::Impl::handle_joint_state(double now) {
@@ -269,7 +286,7 @@ int ControlService::Impl::run() {
     std::lock_guard<std::mutex> lock(mutex);
     const double now = std::chrono::duration<double>(Clock::now() - t0).count();
     watch_gateway();
-    handle_gait_commands();
+    handle_gait_commands(now);
     watch_sensors(now);
     if (now - last_gait_state >= 1.0) {
       publish_gait_state();

@@ -76,13 +76,14 @@ int main(int argc, char** argv) {
   common.identity = "operator";
   std::uint64_t count = 100000, seed = 1;
   std::string wrong_ns = "intruder";
-  double wrong_share = 0.05, valid_share = 0.3, timeout = 120.0;
+  double wrong_share = 0.05, valid_share = 0.3, timeout = 120.0, rate = 0.0;
   hexapod::service::add_common_options(app, common);
   app.add_option("--count", count, "Commands on the robot's namespace")->capture_default_str();
   app.add_option("--seed", seed, "Seed of the mix")->capture_default_str();
   app.add_option("--wrong-namespace", wrong_ns, "Namespace of the commands that must have no effect")->capture_default_str();
   app.add_option("--wrong-share", wrong_share, "Extra RELAX commands on the wrong namespace, per command")->capture_default_str()->check(CLI::Range(0.0, 1.0));
   app.add_option("--valid-share", valid_share, "Share of valid walks")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  app.add_option("--rate", rate, "Commands per second, 0: as fast as reliable delivery allows")->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--timeout", timeout, "Seconds for the whole storm")->capture_default_str();
   if (const int rc = hexapod::service::parse(app, argc, argv); rc >= 0) return rc;
   try {
@@ -119,6 +120,7 @@ int main(int argc, char** argv) {
     };
     const auto t0 = Clock::now();
     for (std::uint64_t id = 1; id <= count; ++id) {
+      if (rate > 0.0 && id % 8 == 0) std::this_thread::sleep_until(t0 + std::chrono::duration<double>(static_cast<double>(id) / rate));
       // The last one is valid: the robot is still walking after the storm.
       const Kind k = id == count || u(rng) < valid_share ? Kind::kValid : static_cast<Kind>(hostile(rng));
       GaitCommand c = make(k, rng);
@@ -152,7 +154,7 @@ int main(int argc, char** argv) {
     nlohmann::json by_kind;
     for (int k = 0; k < kKinds; ++k) by_kind[kKindNames[k]] = sent[k];
     const nlohmann::json j = {{"sent", count}, {"sent_by_kind", by_kind}, {"wrong_namespace_sent", wrong_sent},
-                              {"write_retries", retries}, {"send_s", send_s}, {"total_s", total_s},
+                              {"write_retries", retries}, {"send_s", send_s}, {"rate", rate}, {"total_s", total_s},
                               {"acknowledged", acked}, {"verdicts_checked", checked}, {"verdicts_wrong", wrong_verdicts},
                               {"last_verdict_seen", last_seen == count}};
     hexapod::service::write_summary(common, j.dump());

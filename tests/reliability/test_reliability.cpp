@@ -113,6 +113,7 @@ void expect_no_miss_no_loss(const json& gw, const json& ctl) {
 
 TEST_F(Reliability, CommandStormIsAnsweredCommandByCommand) {
   const auto count = static_cast<std::uint64_t>(env_or("HEXAPOD_STORM_COUNT", 100000));
+  const double rate = env_or("HEXAPOD_STORM_RATE", 0.0);
   start_gateway({"--summary", path("gw.json")});
   start_control({"--summary", path("ctl.json"), "--controller", "linear-small"});
   ASSERT_EQ(cmd({"stand"}), 0);
@@ -122,7 +123,7 @@ TEST_F(Reliability, CommandStormIsAnsweredCommandByCommand) {
 
   auto args = common_args("hexapod_storm");
   args[0] = HEXAPOD_STORM;
-  args.insert(args.end(), {"--count", std::to_string(count), "--summary", path("storm.json")});
+  args.insert(args.end(), {"--count", std::to_string(count), "--rate", std::to_string(rate), "--summary", path("storm.json")});
   const auto t0 = Clock::now();
   Child storm(args, path("storm.err"), path("storm.out"));
   std::vector<long> rss;  // control's RSS every 100 ms during the storm
@@ -229,19 +230,19 @@ TEST_F(Reliability, SoakWalksWithFlatMemoryNoMissNoLoss) {
 // A recorder running the whole run has every sample the control service says it published.
 TEST_F(Reliability, RecorderGetsEveryStabilitySampleOfARun) {
   const std::string csv = path("stability.csv");
-  Child monitor({bin("hexapod_monitor"), "--profile", "hexapod_participant_loopback", "--json", "--refresh", "1",
-                 "--duration", "16", "--record", csv},
+  Child monitor({bin("hexapod_monitor"), "--profile", "hexapod_participant_loopback", "--json", "--refresh", "1", "--record", csv},
                 path("monitor.err"), path("monitor.out"));
   start_gateway({"--wait-subscribers", "2"});
-  start_control({"--duration", "8", "--summary", path("ctl.json")});
+  start_control({"--duration", "5", "--summary", path("ctl.json")});
   ASSERT_EQ(cmd({"stand"}), 0);
   ASSERT_EQ(cmd({"walk"}), 0);
   ASSERT_EQ(control_->wait(std::chrono::seconds(20)).value_or(-1), 0) << control_->stderr_text();
-  ASSERT_EQ(monitor.wait(std::chrono::seconds(20)).value_or(-1), 0) << monitor.stderr_text();
+  std::this_thread::sleep_for(milliseconds(500));  // the control service waited for the acknowledgments
+  ASSERT_EQ(stop(monitor), 0) << monitor.stderr_text();
   const json ctl = read_json(path("ctl.json"));
   const Csv c = read_recording(csv);
   const auto published = ctl.value("stability_published", 0ull);
-  EXPECT_GT(published, 200u);  // about 8 s at 50 Hz
+  EXPECT_GT(published, 150u);  // about 5 s at 50 Hz
   EXPECT_EQ(c.bad_lines, 0u);
   ASSERT_FALSE(c.seq.empty());
   EXPECT_EQ(c.seq.front(), 1u);
