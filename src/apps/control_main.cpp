@@ -7,6 +7,7 @@
 #include "hexapod/fuzzy.hpp"
 #include "hexapod/service/control.hpp"
 #include "hexapod/dds/signal_watcher.hpp"
+#include "hexapod/service/rate_loop.hpp"
 
 int main(int argc, char** argv) {
   using namespace hexapod::service;
@@ -38,6 +39,9 @@ int main(int argc, char** argv) {
       stop_early = true;
       if (auto* s = running.load()) s->stop();
     });
+    // Real-time priority before the participant exists: its receive and event threads inherit it, so
+    // a loaded machine cannot starve the sensor path the loop waits on (measured: docs/reliability-load.md).
+    RateLoop::try_realtime(49);
     ControlService service(o, model, fuzzy.get());
     running = &service;
     if (stop_early) service.stop();

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "hexapod/dds/signal_watcher.hpp"
+#include "hexapod/service/rate_loop.hpp"
 #include "hexapod/dynamixel/backend.hpp"
 #include "hexapod/loopback.hpp"
 #include "hexapod/service/gateway.hpp"
@@ -111,6 +112,9 @@ int main(int argc, char** argv) {
     });
     int rc = kExitOk;
     {
+      // Real-time priority before the participant exists: its receive and event threads inherit it, so
+      // a loaded machine cannot starve the sensor path the loop waits on (measured: docs/reliability-load.md).
+      RateLoop::try_realtime(50);
       GatewayService service(o, model, std::move(hw));
       running = &service;
       if (stop_early) service.stop();

@@ -191,13 +191,21 @@ TEST_F(Reliability, SoakWalksWithFlatMemoryNoMissNoLoss) {
   const double warm_up = std::min(10.0, duration / 4);
   struct Point { double t; long gw, ctl; };
   std::vector<Point> pts;
+  auto gait = ctx_->create_reader<hexapod_msgs::msg::GaitState>(dds::topics::kGaitState, dds::profiles::kState.reader);
+  hexapod_msgs::msg::GaitState g;
+  double first_fault = -1.0;  // when GaitState first reported a fault (a missed sensor deadline holds the gait)
   const auto t0 = Clock::now();
   for (double t = 0.0; t < duration; t = std::chrono::duration<double>(Clock::now() - t0).count()) {
     pts.push_back({t, rss_kib(gateway_->pid()), rss_kib(control_->pid())});
-    std::this_thread::sleep_for(milliseconds(2000));
+    for (int k = 0; k < 20; ++k) {
+      while (gait.take_latest(g))
+        if (g.fault() && first_fault < 0.0) first_fault = std::chrono::duration<double>(Clock::now() - t0).count();
+      std::this_thread::sleep_for(milliseconds(100));
+    }
   }
   pts.push_back({duration, rss_kib(gateway_->pid()), rss_kib(control_->pid())});
   const int phase = current_phase();
+  EXPECT_LT(first_fault, 0.0) << "first fault at " << first_fault << " s: " << g.fault_reason();
   ASSERT_EQ(stop(*control_), 0) << control_->stderr_text();
   ASSERT_EQ(stop(*gateway_), 0) << gateway_->stderr_text();
   EXPECT_GE(phase, 2);
