@@ -30,6 +30,7 @@ namespace {
 using namespace std::chrono_literals;
 namespace hd = hexapod::dds;
 using eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS;
+using eprosima::fastdds::dds::KEEP_ALL_HISTORY_QOS;
 using eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS;
 using eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
 using eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS;
@@ -308,7 +309,7 @@ TEST(Profiles, KeepAllEndpointsAreBounded) {
   auto w = context.create_writer<std_msgs::msg::Header>("bounded_0", hd::profiles::kGaitCommandQueueWriter);
   auto r = context.create_reader<std_msgs::msg::Header>("bounded_0", hd::profiles::kGaitCommand.reader);
   auto rec = context.create_reader<std_msgs::msg::Header>("bounded_1", hd::profiles::kStability.reader);
-  EXPECT_EQ(w.entity()->get_qos().resource_limits().max_samples, 256);
+  EXPECT_EQ(w.entity()->get_qos().resource_limits().max_samples, 64);
   EXPECT_EQ(r.entity()->get_qos().resource_limits().max_samples, 256);
   EXPECT_EQ(rec.entity()->get_qos().resource_limits().max_samples, 1000);
 }
