@@ -259,8 +259,10 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <!-- gait_command from a tool that must not lose a command of a burst (tests/reliability:
-         hexapod_storm): KEEP_ALL, at most 256 unacknowledged; write() blocks up to
-         max_blocking_time when the control service falls behind, and fails after it. -->
+         hexapod_storm): KEEP_ALL, at most 64 unacknowledged; write() blocks up to
+         max_blocking_time when the control service falls behind, and fails after it. 64, not more:
+         256 small datagrams in flight overflowed the reader's default UDP receive buffer (212 kB),
+         and the joint states that share its socket were lost with them. -->
     <data_writer profile_name="gait_command_queue_writer">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
