@@ -82,7 +82,6 @@ class Child {
     return !wait(std::chrono::milliseconds(0)).has_value();
   }
 
-  pid_t pid() const { return pid_; }
   std::string stdout_text() const { return read_file(stdout_path_); }
   std::string stderr_text() const { return read_file(stderr_path_); }
 

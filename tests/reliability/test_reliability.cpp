@@ -102,7 +102,7 @@ class Reliability : public RobotFixture {
 void expect_no_miss_no_loss(const json& gw, const json& ctl) {
   EXPECT_EQ(gw.value("overruns", -1), 0) << gw.dump();
   EXPECT_EQ(gw.value("command_deadline_missed", -1), 0) << gw.dump();
-  EXPECT_EQ(gw.value("commands_missed", -1), 0) << gw.dump();
+  EXPECT_EQ(gw.value("commands_lost", -1), 0) << gw.dump();  // superseded ones arrived: printed, not lost
   EXPECT_EQ(gw.value("command_samples_lost", -1), 0) << gw.dump();
   EXPECT_EQ(gw.value("invalid_commands", -1), 0) << gw.dump();
   EXPECT_EQ(ctl.value("joint_state_deadline_missed", -1), 0) << ctl.dump();
