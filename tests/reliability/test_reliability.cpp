@@ -96,6 +96,9 @@ class Reliability : public RobotFixture {
     return -2;
   }
   std::string path(const char* stem) const { return dds::test::temp_path(stem); }
+  void TearDown() override {
+    for (const char* f : {"gw.json", "ctl.json", "storm.json"}) ::unlink(path(f).c_str());
+  }
 };
 
 // Deadline misses and losses both services count; all must be zero.
