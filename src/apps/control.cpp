@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <mutex>
 
 #include <nlohmann/json.hpp>
@@ -22,6 +23,16 @@ using Clock = std::chrono::steady_clock;
 namespace profiles = dds::profiles;
 namespace topics = dds::topics;
 
+// The kind of a rejection: its reason without the values ("period 9 s outside [..]" -> "period"),
+// so the summary counts a bounded set of kinds whatever the commands carry.
+std::string reason_kind(const std::string& why) {
+  std::size_t end = why.find_first_of("0123456789([:-");
+  end = std::min(end, why.find(" of leg"));
+  std::string k = why.substr(0, end);
+  while (!k.empty() && (k.back() == ' ' || k.back() == ',')) k.pop_back();
+  return k;
+}
+
 }  // namespace
 
 struct ControlService::Impl {
@@ -33,9 +44,11 @@ struct ControlService::Impl {
         gait_reader(dds.create_reader<hexapod_msgs::msg::GaitCommand>(topics::kGaitCommand, profiles::kGaitCommand.reader)),
         diag_reader(dds.create_reader<diagnostic_msgs::msg::DiagnosticArray>(topics::kDiagnostics, profiles::kDiagnostics.reader)),
         cmd_writer(dds.create_writer<hexapod_msgs::msg::JointCommand>(topics::kJointCommands, profiles::kCommandStream.writer)),
-        stability_writer(dds.create_writer<hexapod_msgs::msg::StabilityState>(topics::kStability, profiles::kState.writer)),
+        stability_writer(dds.create_writer<hexapod_msgs::msg::StabilityState>(topics::kStability, profiles::kStability.writer)),
         gait_writer(dds.create_writer<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.writer)) {
-    waiter.attach(gait_reader);
+    // Gait commands do not wake the loop: run() takes them once per period, so a command storm
+    // costs a bounded batch per period (the reader holds at most 256) and no wake-ups; the waiter
+    // only paces run() and wakes it on stop().
     cmd.position().assign(kJoints, 0.0);
     js.name().reserve(kJoints);
     js.position().reserve(kJoints);
@@ -54,7 +67,7 @@ struct ControlService::Impl {
   }
   void on_joint_state();
   int run();
-  void handle_gait_commands();
+  void handle_gait_commands(double now);
   void handle_joint_state(double now);
   void watch_sensors(double now);
   void watch_gateway();
@@ -62,7 +75,6 @@ struct ControlService::Impl {
 
   std::mutex mutex;     // declared before dds: outlives the receive threads
   bool ticking = false;  // guarded by mutex
-  bool tick_thread_realtime_tried = false;
   ControlOptions o;
   const RobotModel& model;
   ControlCore core;
@@ -89,6 +101,8 @@ struct ControlService::Impl {
   double period = 0.02;
   Clock::time_point t0 = Clock::now();
   double first_js = -1.0, last_js = -1.0, last_imu = -1.0, last_gait_state = -1.0;
+  double last_verdict = -1.0;   // when a verdict was last published
+  bool verdict_pending = false;  // a verdict not yet published (a burst: at most one per period)
   std::int64_t last_stamp_ns = -1;
   double gamma = 0.0, beta = 0.0;
   const char* sensor_fault = nullptr;  // non-null while data is missing
@@ -103,10 +117,14 @@ struct ControlService::Impl {
   std::uint64_t js_missed_in_run = 0, imu_missed_in_run = 0, cmd_offered_missed_in_run = 0;
   bool window_open = false;  // --stats-after: counters at its start
   std::uint64_t window_js = 0, window_imu = 0, window_cmd_offered = 0, window_ticks = 0;
-  dds::RateLimitedLog invalid_log;
+  std::uint64_t stability_published = 0;
+  std::uint64_t commands_received = 0, commands_accepted = 0;
+  std::map<std::string, std::uint64_t> rejected_by_kind;  // bounded: reason_kind() drops the values
+  dds::RateLimitedLog invalid_log, rejected_log;
 };
 
 void ControlService::Impl::publish_gait_state() {
+  verdict_pending = false;
   gait.header().stamp(dds::ros_now());
   gait.phase(static_cast<std::uint8_t>(core.gait().phase()));
   gait.cycle_count(core.gait().cycles());
@@ -121,9 +139,17 @@ void ControlService::Impl::publish_gait_state() {
   last_phase = core.gait().phase();
 }
 
-void ControlService::Impl::handle_gait_commands() {
+// Verdicts go out at once, but at most one GaitState per loop period carrying the latest: a storm
+// of commands costs the loop one publication per period, not one per command (all are counted).
+void ControlService::Impl::handle_gait_commands(double now) {
   gait_commands.clear();
-  if (gait_reader.take_all(gait_commands) == 0) return;
+  if (gait_reader.take_all(gait_commands) == 0) {
+    if (verdict_pending && now - last_verdict >= period) {
+      last_verdict = now;
+      publish_gait_state();
+    }
+    return;
+  }
   for (const auto& c : gait_commands) {
     GaitRequest req;
     std::string why = decode_gait_command(c.data, req);
@@ -144,10 +170,20 @@ void ControlService::Impl::handle_gait_commands() {
     last_command_id = c.data.command_id();
     last_accepted = why.empty();
     last_reason = why;
-    if (last_accepted) spdlog::info("control: command {} ({}) accepted", last_command_id, to_string(req.type));
-    else spdlog::warn("control: command {} rejected: {}", last_command_id, why);
+    ++commands_received;
+    if (last_accepted) {
+      ++commands_accepted;
+      spdlog::info("control: command {} ({}) accepted", last_command_id, to_string(req.type));
+    } else {
+      ++rejected_by_kind[reason_kind(why)];
+      rejected_log.warn("control: command " + std::to_string(last_command_id) + " rejected: " + why);  // a storm must not flood the log
+    }
   }
-  publish_gait_state();
+  verdict_pending = true;
+  if (now - last_verdict >= period) {
+    last_verdict = now;
+    publish_gait_state();
+  }
 }
 
 void ControlService::Impl::handle_joint_state(double now) {
@@ -188,7 +224,7 @@ void ControlService::Impl::handle_joint_state(double now) {
   cmd.seq(++seq);
   cmd_writer.write(cmd);
   fill_stability(s, js.header().stamp(), stability);
-  stability_writer.write(stability);
+  if (stability_writer.write(stability)) ++stability_published;
   if (core.gait().phase() != last_phase) publish_gait_state();
 }
 
@@ -237,10 +273,6 @@ void ControlService::Impl::watch_gateway() {
 void ControlService::Impl::on_joint_state() {
   std::lock_guard<std::mutex> lock(mutex);
   if (!ticking) return;
-  if (!tick_thread_realtime_tried) {  // Fast DDS's receive thread runs the tick: same priority
-    tick_thread_realtime_tried = true;
-    if (RateLoop::try_realtime(49)) spdlog::info("control: tick thread running with SCHED_FIFO priority 49");
-  }
   handle_joint_state(std::chrono::duration<double>(Clock::now() - t0).count());
 }
 
@@ -259,7 +291,7 @@ int ControlService::Impl::run() {
     std::lock_guard<std::mutex> lock(mutex);
     const double now = std::chrono::duration<double>(Clock::now() - t0).count();
     watch_gateway();
-    handle_gait_commands();
+    handle_gait_commands(now);
     watch_sensors(now);
     if (now - last_gait_state >= 1.0) {
       publish_gait_state();
@@ -270,6 +302,10 @@ int ControlService::Impl::run() {
   std::lock_guard<std::mutex> lock(mutex);
   ticking = false;  // no tick after the last GaitState
   publish_gait_state();
+  // Recorders get the last samples before the writers go (bounded: a dead reader does not hold us).
+  stability_writer.entity()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500'000'000));
+  std::uint64_t rejected = 0;
+  for (const auto& [kind, n] : rejected_by_kind) rejected += n;
   // Deadline misses up to the last sample received: the misses after a peer's shutdown are not
   // misses of the run. The totals include them.
   nlohmann::json j = {{"ticks", ticks}, {"invalid_joint_states", invalid_states}, {"ik_failures", core.ik_failures()},
@@ -277,7 +313,10 @@ int ControlService::Impl::run() {
                             {"joint_state_deadline_missed_total", js_reader.status().deadline_missed},
                             {"joint_state_samples_lost", js_reader.status().samples_lost}, {"cycles", core.gait().cycles()},
                             {"command_deadline_offered_missed", cmd_offered_missed_in_run},
-                            {"command_deadline_offered_missed_total", cmd_writer.status().deadline_missed}};
+                            {"command_deadline_offered_missed_total", cmd_writer.status().deadline_missed},
+                            {"stability_published", stability_published},
+                            {"gait_commands", {{"received", commands_received}, {"accepted", commands_accepted},
+                                               {"rejected", rejected}, {"rejected_by_kind", rejected_by_kind}}}};
   if (window_open)
     j["window"] = {{"from_s", o.common.stats_after}, {"ticks", ticks - window_ticks},
                    {"joint_state_deadline_missed", js_missed_in_run - window_js}, {"imu_deadline_missed", imu_missed_in_run - window_imu},
