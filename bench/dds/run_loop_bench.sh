@@ -4,7 +4,9 @@
 #     to back and paced at the loop's period (sleeping between round trips costs wake-ups);
 #  2. gateway (loopback) + control at 500 Hz for 10,000 cycles: state -> command round trip
 #     measured by the gateway (send time of each JointState, reception time of the command);
-#  3. the same loop for 60 s at 500 Hz with two monitors attached: deadline misses, lost commands.
+#  3. the same loop for 60 s at 500 Hz with two monitors attached: deadline misses, lost commands;
+#  4. cyclictest (rt-tests): how late a SCHED_FIFO thread sleeping 2 ms wakes on this machine at
+#     all, DDS aside; a wake-up later than a deadline's slack is a miss no middleware can avoid.
 # Usage: bench/dds/run_loop_bench.sh [BUILD_DIR] [SOAK_SECONDS]   (default build, 60)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -45,6 +47,10 @@ run_loop() {
   pids=()
 }
 
+echo "== timer wake-up latency, SCHED_FIFO 50, 2 ms interval, 30 s (cyclictest)"
+cyclictest --quiet --priority 50 --interval 2000 --loops 15000 --histogram=10000 > "$out/cyclictest.txt" 2>&1 \
+  || echo "cyclictest failed (rt-tests installed? scripts/setup.sh installs it)" >&2
+
 echo "== control loop, 500 Hz, 10,000+ cycles"
 run_loop 20 0 loop
 cat "$out/loop-gateway.json"
@@ -69,6 +75,23 @@ soak = json.load(open(os.path.join(out, "soak-gateway.json")))
 ctl = json.load(open(os.path.join(out, "soak-control.json")))
 ratio = loop["latency_p50_us"] / case["p50_us"]
 ratio_paced = loop["latency_p50_us"] / paced["p50_us"]
+def cyclictest(path):  # wake-ups later than 1, 2 and 4 ms, and the maximum, from the histogram (us)
+    late, total, worst = {1000: 0, 2000: 0, 4000: 0}, 0, 0
+    for line in open(path):
+        if line.startswith("# Max Latencies:"): worst = int(line.split(":")[1])
+        if line.startswith("# Histogram Overflows:"): overflow = int(line.split(":")[1]); total += overflow; late = {k: v + overflow for k, v in late.items()}
+        parts = line.split()
+        if len(parts) == 2 and parts[0].isdigit():
+            us, n = int(parts[0]), int(parts[1]); total += n
+            for k in late:
+                if us > k: late[k] += n
+    return late, total, worst
+try:
+    late, total, worst = cyclictest(os.path.join(out, "cyclictest.txt"))
+    print(f"\ncyclictest, {total} wake-ups of a SCHED_FIFO thread every 2 ms: later than 1 ms {late[1000]}, 2 ms {late[2000]}, "
+          f"4 ms {late[4000]}; max {worst} us")
+except (OSError, ValueError) as e:
+    print(f"cyclictest: no result ({e})")
 print()
 print("| measure | p50 us | p99 us | max us |")
 print("|---|---|---|---|")

@@ -33,6 +33,11 @@ std::string reason_kind(const std::string& why) {
   return k;
 }
 
+// "Missing for 3 periods": three samples in a row did not come, a gap of 4 periods. Two lost ones
+// make a gap of 3 periods, which jitter stretches past 3.0: the half period keeps a lossy link's
+// pairs of losses from stopping the gait (tests/interop/test_lossy_network.cpp).
+constexpr double kMissedPeriods = 3.5;
+
 }  // namespace
 
 struct ControlService::Impl {
@@ -214,7 +219,7 @@ void ControlService::Impl::handle_joint_state(double now) {
   double dt = last_stamp_ns < 0 ? period : 1e-9 * static_cast<double>(stamp_ns - last_stamp_ns);
   if (!(dt > 0.0) || dt > 10.0 * period) dt = period;  // clock jump or restart of the gateway
   last_stamp_ns = stamp_ns;
-  if (last_imu < 0.0 || now - last_imu > 3.0 * period) watch_sensors(now);
+  if (last_imu < 0.0 || now - last_imu > kMissedPeriods * period) watch_sensors(now);
   core.tick(q, gamma, beta, dt, goal, s);
   ++ticks;
   cmd.header().stamp(dds::ros_now());
@@ -229,7 +234,7 @@ void ControlService::Impl::handle_joint_state(double now) {
 }
 
 void ControlService::Impl::watch_sensors(double now) {
-  const double limit = 3.0 * period;
+  const double limit = kMissedPeriods * period;
   const char* fault = nullptr;
   if (last_js >= 0.0 && now - last_js > limit) fault = "joint states missed their deadline";
   // The first IMU sample may arrive a little after the first joint state (discovery): the IMU

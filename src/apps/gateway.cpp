@@ -95,6 +95,7 @@ struct GatewayService::Impl {
   std::uint64_t last_command_seq = 0;  // JointCommand.seq of the newest one used
   std::uint64_t commands_superseded = 0, commands_lost = 0;
   std::uint64_t command_missed_in_run = 0;
+  std::uint64_t state_offered_missed_in_run = 0;  // up to the last state written, not the stop
   // Counters at --stats-after (the summary's "window": steady state, start-up excluded).
   struct Counts {
     std::uint64_t lost = 0, superseded = 0, deadline_missed = 0, overruns = 0, state_deadline_offered = 0;
@@ -149,7 +150,7 @@ GatewayService::Impl::Counts GatewayService::Impl::counts() const {
   c.superseded = commands_superseded;
   c.deadline_missed = command_missed_in_run;
   c.overruns = loop != nullptr ? loop->stats().overruns : 0;
-  c.state_deadline_offered = js_writer.status().deadline_missed;
+  c.state_deadline_offered = state_offered_missed_in_run;
   return c;
 }
 
@@ -157,7 +158,8 @@ void GatewayService::Impl::choose_targets(double now_wall) {
   const double period = std::chrono::duration<double>(o.common.period()).count();
   const double silence = last_command_wall < 0.0 ? now_wall : now_wall - last_command_wall;
   CommandMode next = mode;
-  if (last_command_wall >= 0.0 && silence <= 3.0 * period) next = CommandMode::kActive;
+  // As the control's sensor watchdog: three commands in a row missing, with half a period of slack.
+  if (last_command_wall >= 0.0 && silence <= 3.5 * period) next = CommandMode::kActive;
   else if (silence > o.safe_timeout) next = CommandMode::kSafe;
   else if (last_command_wall >= 0.0) next = CommandMode::kHold;
   if (next != mode) {
@@ -347,6 +349,7 @@ int GatewayService::Impl::run() {
       }
     }
     if (track_fault()) next_diag = wall;
+    state_offered_missed_in_run = js_writer.status().deadline_missed;  // misses before this state
     publish_state(state);
     if (wall >= next_diag) {
       publish_diagnostics(state);
@@ -359,7 +362,9 @@ int GatewayService::Impl::run() {
   go_safe_and_stop();
   const CycleStats cs = rate.stats();
   const auto rs = cmd_reader.status();
-  nlohmann::json j = {{"cycles", seq}, {"overruns", cs.overruns}, {"work_p99_ms", cs.p99_ms}, {"commands", commands},
+  nlohmann::json j = {{"cycles", seq}, {"overruns", cs.overruns}, {"work_p99_ms", cs.p99_ms}, {"work_max_ms", cs.max_ms},
+                      {"wake_late_max_ms", cs.wake_late_max_ms}, {"wakes_late_over_period", cs.wakes_late_over_period},
+                      {"commands", commands},
                       {"commands_superseded", commands_superseded}, {"commands_lost", commands_lost},
                       {"invalid_commands", invalid_commands},
                       {"command_deadline_missed", command_missed_in_run}, {"command_deadline_missed_total", rs.deadline_missed},
@@ -367,7 +372,8 @@ int GatewayService::Impl::run() {
                       {"latency_count", latency.count()}, {"latency_p50_us", latency.percentile_us(50)},
                       {"latency_p99_us", latency.percentile_us(99)}, {"latency_max_us", latency.max_us()},
                       {"backend_errors", hw_errors}, {"lockstep", o.lockstep}, {"period_ms", o.common.period_ms}};
-  j["state_deadline_offered_missed"] = js_writer.status().deadline_missed;
+  j["state_deadline_offered_missed"] = state_offered_missed_in_run;
+  j["state_deadline_offered_missed_total"] = js_writer.status().deadline_missed;
   if (window_open) {
     const Counts end = counts();
     j["window"] = {{"from_s", o.common.stats_after}, {"commands_lost", end.lost - window_start.lost},

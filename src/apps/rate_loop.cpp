@@ -16,6 +16,9 @@ void RateLoop::wait() {
   if (next_ < now) next_ = now;  // overran: no catch-up burst
   std::this_thread::sleep_until(next_);
   cycle_start_ = Clock::now();
+  const double late_ms = std::chrono::duration<double, std::milli>(cycle_start_ - next_).count();
+  wake_late_max_ms_ = std::max(wake_late_max_ms_, late_ms);
+  if (late_ms > std::chrono::duration<double, std::milli>(period_).count()) ++wakes_late_;
 }
 
 void RateLoop::work_done() {
@@ -33,6 +36,8 @@ CycleStats RateLoop::stats() const {
   s.overruns = overruns_;
   s.mean_ms = cycles_ > 0 ? sum_ms_ / static_cast<double>(cycles_) : 0.0;
   s.max_ms = max_ms_;
+  s.wake_late_max_ms = wake_late_max_ms_;
+  s.wakes_late_over_period = wakes_late_;
   std::uint64_t seen = 0;
   for (std::size_t i = 0; i < histogram_.size(); ++i) {
     seen += histogram_[i];

@@ -12,6 +12,8 @@ struct CycleStats {
   std::uint64_t cycles = 0;
   std::uint64_t overruns = 0;  // cycles whose work took longer than the period
   double mean_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;  // work time per cycle
+  double wake_late_max_ms = 0.0;  // how late the sleep ended, worst cycle (the OS's timer latency)
+  std::uint64_t wakes_late_over_period = 0;  // cycles that started more than a period late
 };
 
 class RateLoop {
@@ -35,7 +37,8 @@ class RateLoop {
   Clock::time_point next_;
   Clock::time_point cycle_start_;
   std::uint64_t cycles_ = 0, overruns_ = 0;
-  double sum_ms_ = 0.0, max_ms_ = 0.0;
+  double sum_ms_ = 0.0, max_ms_ = 0.0, wake_late_max_ms_ = 0.0;
+  std::uint64_t wakes_late_ = 0;
   std::array<std::uint32_t, 200> histogram_{};  // work time in 0.1 ms bins (last bin: >= 19.9 ms)
 };
 
