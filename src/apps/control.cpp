@@ -33,11 +33,6 @@ std::string reason_kind(const std::string& why) {
   return k;
 }
 
-// "Missing for 3 periods": three samples in a row did not come, a gap of 4 periods. Two lost ones
-// make a gap of 3 periods, which jitter stretches past 3.0: the half period keeps a lossy link's
-// pairs of losses from stopping the gait (tests/interop/test_lossy_network.cpp).
-constexpr double kMissedPeriods = 3.5;
-
 }  // namespace
 
 struct ControlService::Impl {

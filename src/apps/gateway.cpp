@@ -158,8 +158,7 @@ void GatewayService::Impl::choose_targets(double now_wall) {
   const double period = std::chrono::duration<double>(o.common.period()).count();
   const double silence = last_command_wall < 0.0 ? now_wall : now_wall - last_command_wall;
   CommandMode next = mode;
-  // As the control's sensor watchdog: three commands in a row missing, with half a period of slack.
-  if (last_command_wall >= 0.0 && silence <= 3.5 * period) next = CommandMode::kActive;
+  if (last_command_wall >= 0.0 && silence <= kMissedPeriods * period) next = CommandMode::kActive;
   else if (silence > o.safe_timeout) next = CommandMode::kSafe;
   else if (last_command_wall >= 0.0) next = CommandMode::kHold;
   if (next != mode) {

@@ -20,6 +20,10 @@
 namespace hexapod::system_test {
 
 using dds::test::Child;
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+namespace topics = dds::topics;
+namespace profiles = dds::profiles;
 
 inline std::string bin(const char* name) { return std::string(HEXAPOD_BIN_DIR) + "/" + name; }
 

@@ -25,10 +25,6 @@
 namespace hexapod::system_test {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-using std::chrono::milliseconds;
-namespace topics = dds::topics;
-namespace profiles = dds::profiles;
 
 constexpr double kPeriodMs = 20.0;     // the services' default loop period
 constexpr double kSafeTimeoutS = 0.3;  // gateway --safe-timeout for this test (default 1 s)

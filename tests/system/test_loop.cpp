@@ -14,10 +14,6 @@
 namespace hexapod::system_test {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-using std::chrono::milliseconds;
-namespace topics = dds::topics;
-namespace profiles = dds::profiles;
 
 class Loop : public RobotFixture {};
 

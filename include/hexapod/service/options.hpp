@@ -15,6 +15,12 @@ namespace hexapod::service {
 // 64 bad command line.
 enum ExitCode : int { kExitOk = 0, kExitFailure = 1, kExitConfig = 2, kExitHardware = 3, kExitTimeout = 4, kExitUsage = 64 };
 
+// The services' watchdogs: a stream counts as missing after 3 samples in a row did not come, a gap
+// of 4 periods. Two lost ones make a gap of 3 periods, which jitter stretches past 3.0: the half
+// period keeps a lossy link's pairs of losses from stopping the robot
+// (tests/interop/test_lossy_network.cpp). In periods.
+inline constexpr double kMissedPeriods = 3.5;
+
 struct CommonOptions {
   std::string ros_namespace = "hexapod";
   std::string qos_file;             // default: the installed / source-tree qos/hexapod_qos.xml
