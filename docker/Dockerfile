@@ -15,8 +15,8 @@ RUN sed '/^# ---- end of the image build stage/q' /tmp/debian-packages.txt \
  && apt-get update \
  && xargs -a /tmp/build-packages apt-get install -y --no-install-recommends \
  && rm -rf /var/lib/apt/lists/*
-# Sources at /opt/hexapod, where the runtime stage puts qos/ and config/: the paths compiled in as
-# defaults are then right in the image too.
+# Sources at /opt/hexapod, where the runtime stage puts qos/ and config/ (HEXAPOD_DATA_DIR below
+# points the tools' default paths there).
 WORKDIR /opt/hexapod
 COPY . .
 RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" \
@@ -45,6 +45,7 @@ COPY config/ /opt/hexapod/config/
 COPY docker/entrypoint.sh /usr/local/bin/hexapod-entrypoint
 COPY docker/healthcheck.sh /usr/local/bin/hexapod-healthcheck
 ENV ROS_DOMAIN_ID=0 \
+    HEXAPOD_DATA_DIR=/opt/hexapod \
     HEXAPOD_NAMESPACE=hexapod \
     HEXAPOD_QOS_FILE=/opt/hexapod/qos/hexapod_qos.xml \
     HEXAPOD_PROFILE=hexapod_participant \

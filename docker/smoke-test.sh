@@ -172,7 +172,7 @@ brun hexapod_gateway --help > /dev/null || fail "hexapod_gateway does not start 
 
 # --- 3. the services in the container, the tools on the host --------------------------------------
 phase "services up, topics seen"
-# A domain outside the tests' 100..229, leased with their lock files (include/hexapod/dds/domain_lease.hpp).
+# A domain outside the tests' 100..229, leased with their lock files (include/hexapod/proc/domain_lease.hpp).
 domain=""
 for id in 230 231 232; do
   exec {lock_fd}> "/tmp/hexapod-dds-domain-$id.lock"

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "hexapod/dynamixel/packet_parser.hpp"
-#include "hexapod/dynamixel/servo_bus_emulator.hpp"
+#include "hexapod/protocol/packet_parser.hpp"
+#include "hexapod/emulator/servo_bus_emulator.hpp"
 
 namespace dx = hexapod::dynamixel;
 

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "hexapod/dynamixel/wit.hpp"
+#include "hexapod/protocol/wit.hpp"
 
 namespace {
 void check(bool ok) {

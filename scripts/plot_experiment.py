@@ -257,7 +257,7 @@ def demo_report(out):
                 pass
     fig, ax = plt.subplots(figsize=(9, 3.4))
     # -1.0 is what StabilityState carries when there is no margin (relaxed, no support polygon:
-    # src/apps/convert.cpp): no value, not -1000 mm, which squashed the plot.
+    # src/service/convert.cpp): no value, not -1000 mm, which squashed the plot.
     ax.plot(t, [math.nan if m == -1.0 else 1e3 * m for m in d["margin_m"]], color=COLOURS["fuzzy"], lw=1.0,
             label="fuzzy PD (real time)")
     ax.axhline(0.0, color="black", lw=0.6)

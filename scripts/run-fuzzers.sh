@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets of fuzz/ with clang-14 (-fsanitize=fuzzer,address,undefined) and
+# Builds the libFuzzer targets of fuzz/ with clang-14 (the main project with -DHEXAPOD_FUZZERS=ON:
+# the fuzzers and the libraries they link, -fsanitize=fuzzer,address,undefined) and
 # runs each for a bounded time on a copy of its seed corpus in fuzz/corpus/<target>/.
 #   FUZZ_SECONDS=30 (per target)  BUILD_DIR=build-fuzz  scripts/run-fuzzers.sh [target...]
 # Exit status is non-zero if a target crashes, leaks, hits UB or fails an invariant; the
@@ -13,8 +14,9 @@ TARGETS=("$@")
 if [ ${#TARGETS[@]} -eq 0 ]; then TARGETS=(status_parser wit_parser); fi
 
 command -v "$CXX_BIN" >/dev/null || { echo "run-fuzzers: $CXX_BIN not found (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 2; }
-cmake -S "$ROOT/fuzz" -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER="$CXX_BIN" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-cmake --build "$BUILD_DIR" -j2
+cmake -S "$ROOT" -B "$BUILD_DIR" -DHEXAPOD_FUZZERS=ON -DCMAKE_CXX_COMPILER="$CXX_BIN" -DCMAKE_C_COMPILER="${CXX_BIN/++/}" \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build "$BUILD_DIR" -j2 --target $(printf "fuzz_%s " "${TARGETS[@]}")
 
 mkdir -p "$BUILD_DIR/artifacts"
 status=0

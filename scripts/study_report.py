@@ -157,7 +157,7 @@ def grid_report(out, meta, runs):
     with open(os.path.join(out, "summary_ci.csv"), newline="") as f:
         ci = list(csv.DictReader(f))
     lines = ["# Incline study: stability over seeds", "", f"Command: `{meta['command']}`", "",
-             f"{meta['runs']} in-process runs (src/experiment/inproc.hpp) in {meta['wall_s']:.0f} s wall; "
+             f"{meta['runs']} in-process runs (include/hexapod/experiment/inproc.hpp) in {meta['wall_s']:.0f} s wall; "
              f"{meta['seeds']} seeds, {meta['duration_s']:g} s simulated each, period {meta['period_ms']:g} ms, "
              f"posture law {meta['posture_law']}, compensation {meta['compensation_mode']}, stance height "
              f"{meta['stance_height_m']:.3f} m. Intervals: 95%, Student t over seeds.", "",

@@ -2,7 +2,7 @@
 // Target (issue 2): median at most 5 us on the 2-core CI machine.
 #include <benchmark/benchmark.h>
 
-#include "hexapod/control_core.hpp"
+#include "hexapod/core/control_core.hpp"
 
 namespace {
 

@@ -25,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "hexapod/core/paths.hpp"
 #include "hexapod/dds/context.hpp"
 #include "hexapod/dds/domain.hpp"
 #include "hexapod/dds/waiter.hpp"
@@ -45,7 +46,7 @@ struct Options {
   int interval_us = 0;  // 0: back to back
   std::string participant = "default";
   std::uint32_t domain = 0;
-  std::string qos = HEXAPOD_DEFAULT_QOS_FILE;
+  std::string qos = hexapod::data_path("qos/hexapod_qos.xml");
   bool json = false;
   std::string pong_case;  // set in the pong process
 };

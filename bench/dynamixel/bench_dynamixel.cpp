@@ -8,8 +8,8 @@
 
 #include "../../tests/dynamixel/child_process.hpp"
 #include "hexapod/dynamixel/backend.hpp"
-#include "hexapod/dynamixel/packet_parser.hpp"
-#include "hexapod/dynamixel/wit.hpp"
+#include "hexapod/protocol/packet_parser.hpp"
+#include "hexapod/protocol/wit.hpp"
 
 namespace dx = hexapod::dynamixel;
 

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <vector>
 
-#include "hexapod/fuzzy.hpp"
+#include "hexapod/fuzzy/gain_scheduler.hpp"
 
 namespace {
 

@@ -3,7 +3,7 @@
 // scripted tripod of tests/sim), through SimBackend's write()/read() as the gateway uses it.
 #include <benchmark/benchmark.h>
 
-#include "hexapod/kinematics.hpp"
+#include "hexapod/core/kinematics.hpp"
 #include "hexapod/sim/sim_backend.hpp"
 #include "open_loop_tripod.hpp"
 

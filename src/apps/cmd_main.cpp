@@ -9,8 +9,8 @@
 #include "hexapod/dds/context.hpp"
 #include "hexapod/dds/ros_time.hpp"
 #include "hexapod/dds/signal_watcher.hpp"
-#include "hexapod/model.hpp"
-#include "hexapod/posture.hpp"
+#include "hexapod/core/model.hpp"
+#include "hexapod/core/posture.hpp"
 #include "hexapod/service/options.hpp"
 
 int main(int argc, char** argv) {

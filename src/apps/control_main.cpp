@@ -4,7 +4,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include "hexapod/fuzzy.hpp"
+#include "hexapod/fuzzy/gain_scheduler.hpp"
+#include "hexapod/core/paths.hpp"
 #include "hexapod/service/control.hpp"
 #include "hexapod/dds/signal_watcher.hpp"
 #include "hexapod/service/rate_loop.hpp"
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
   }
   hexapod::parse_controller(controller.c_str(), o.controller);
   if (!law.empty()) o.posture.law_override = hexapod::parse_posture_law(law.c_str(), o.posture.law);
-  if (o.fuzzy_file.empty()) o.fuzzy_file = HEXAPOD_DEFAULT_FUZZY_FILE;
+  if (o.fuzzy_file.empty()) o.fuzzy_file = hexapod::data_path("config/fuzzy_pd.fll");
   try {
     const hexapod::RobotModel model = hexapod::load_robot_model(o.common.robot_file);
     const auto fuzzy = load_fuzzy_schedule(o.fuzzy_file);

@@ -9,9 +9,9 @@
 #include "hexapod/dds/signal_watcher.hpp"
 #include "hexapod/service/rate_loop.hpp"
 #include "hexapod/dynamixel/backend.hpp"
-#include "hexapod/loopback.hpp"
+#include "hexapod/hw/loopback.hpp"
 #include "hexapod/service/gateway.hpp"
-#include "hexapod/service/servo_options.hpp"
+#include "hexapod/sim/servo_options.hpp"
 #include "hexapod/sim/sim_backend.hpp"
 
 namespace {

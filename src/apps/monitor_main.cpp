@@ -13,7 +13,7 @@
 #include "hexapod/dds/context.hpp"
 #include "hexapod/dds/ros_time.hpp"
 #include "hexapod/dds/waiter.hpp"
-#include "hexapod/model.hpp"
+#include "hexapod/core/model.hpp"
 #include "hexapod/service/monitor.hpp"
 #include "hexapod/service/options.hpp"
 #include "hexapod/dds/signal_watcher.hpp"

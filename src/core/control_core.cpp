@@ -1,4 +1,4 @@
-#include "hexapod/control_core.hpp"
+#include "hexapod/core/control_core.hpp"
 
 #include <algorithm>
 

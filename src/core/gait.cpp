@@ -1,4 +1,4 @@
-#include "hexapod/gait.hpp"
+#include "hexapod/core/gait.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "hexapod/kinematics.hpp"
+#include "hexapod/core/kinematics.hpp"
 
 #include <cmath>
 

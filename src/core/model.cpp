@@ -1,4 +1,4 @@
-#include "hexapod/model.hpp"
+#include "hexapod/core/model.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "hexapod/posture.hpp"
+#include "hexapod/core/posture.hpp"
 
 #include <algorithm>
 #include <cmath>

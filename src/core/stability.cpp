@@ -1,4 +1,4 @@
-#include "hexapod/stability.hpp"
+#include "hexapod/core/stability.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -20,16 +20,17 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
-#include "child_process.hpp"
+#include "hexapod/proc/child_process.hpp"
+#include "hexapod/core/paths.hpp"
 #include "hexapod/dds/domain.hpp"
-#include "hexapod/dds/domain_lease.hpp"
+#include "hexapod/proc/domain_lease.hpp"
 #include "hexapod/dds/signal_watcher.hpp"
-#include "hexapod/posture.hpp"
+#include "hexapod/core/posture.hpp"
 #include "progress.hpp"
-#include "run.hpp"
+#include "hexapod/experiment/run.hpp"
 #include "hexapod/service/control.hpp"
-#include "hexapod/service/servo_options.hpp"
-#include "study.hpp"
+#include "hexapod/sim/servo_options.hpp"
+#include "hexapod/experiment/study.hpp"
 
 namespace fs = std::filesystem;
 using namespace hexapod::experiment;
@@ -69,9 +70,9 @@ int main(int argc, char** argv) {
   std::vector<double> slopes{0, 18, 22, 26};
   std::vector<std::string> controllers{"none", "linear-small", "linear-large", "fuzzy"};
   RunConfig c;
-  c.qos_file = HEXAPOD_DEFAULT_QOS_FILE;
-  c.robot_file = HEXAPOD_DEFAULT_ROBOT_FILE;
-  std::string plot_script = HEXAPOD_PLOT_SCRIPT;
+  c.qos_file = hexapod::data_path("qos/hexapod_qos.xml");
+  c.robot_file = hexapod::data_path("config/robot.yaml");
+  std::string plot_script = hexapod::data_path("scripts/plot_experiment.py");
   std::string python = "/usr/bin/python3";
   bool no_plots = false;
   int jobs = 1;
@@ -261,7 +262,7 @@ int main(int argc, char** argv) {
     for (int k = 1; k <= seeds; ++k) study.seeds.push_back(static_cast<std::uint64_t>(k));
     std::unique_ptr<hexapod::GainSchedule> fuzzy;
     try {
-      fuzzy = hexapod::service::load_fuzzy_schedule(fuzzy_file.empty() ? HEXAPOD_DEFAULT_FUZZY_FILE : fuzzy_file);
+      fuzzy = hexapod::service::load_fuzzy_schedule(fuzzy_file.empty() ? hexapod::data_path("config/fuzzy_pd.fll") : fuzzy_file);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "hexapod_experiment: %s\n", e.what());
       return kConfig;
@@ -327,7 +328,7 @@ int main(int argc, char** argv) {
                  max_slope ? "max_slope.csv" : "summary_ci.csv");
     if (cancel.load()) return kInterrupted;
     if (!no_plots) {
-      ChildProcess plot({python, plot_script, c.out_dir}, {}, c.out_dir + "/plot.log");
+      hexapod::proc::ChildProcess plot({python, plot_script, c.out_dir}, {}, c.out_dir + "/plot.log");
       const auto prc = plot.wait(std::chrono::minutes(5));
       if (!prc || *prc != 0) {
         std::fprintf(stderr, "hexapod_experiment: %s failed (log %s):\n%s", plot_script.c_str(), plot.log_path().c_str(),
@@ -347,7 +348,7 @@ int main(int argc, char** argv) {
   // Without --domain every run leases a domain no other leasing process (a test, another runner)
   // uses; with it, run k uses domain + k.
   std::vector<std::uint32_t> domains(specs.size());
-  std::vector<hexapod::dds::DomainLease> leases;
+  std::vector<hexapod::proc::DomainLease> leases;
   for (std::size_t k = 0; k < specs.size(); ++k) {
     if (domain >= 0) {
       domains[k] = static_cast<std::uint32_t>((static_cast<std::size_t>(domain) + k) % (hexapod::dds::kMaxDomainId + 1));
@@ -461,7 +462,7 @@ int main(int argc, char** argv) {
 
   if (!no_plots && !cancel.load()) {
     try {
-      ChildProcess plot({python, plot_script, c.out_dir}, {}, c.out_dir + "/plot.log");
+      hexapod::proc::ChildProcess plot({python, plot_script, c.out_dir}, {}, c.out_dir + "/plot.log");
       const auto prc = plot.wait(std::chrono::minutes(5));
       if (!prc || *prc != 0) {
         std::fprintf(stderr, "hexapod_experiment: %s failed (log %s):\n%s", plot_script.c_str(), plot.log_path().c_str(),

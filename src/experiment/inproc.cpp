@@ -1,11 +1,11 @@
-#include "inproc.hpp"
+#include "hexapod/experiment/inproc.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <random>
 
-#include "hexapod/control_core.hpp"
-#include "hexapod/safety.hpp"
+#include "hexapod/core/control_core.hpp"
+#include "hexapod/hw/safety.hpp"
 #include "hexapod/sim/sim_backend.hpp"
 
 namespace hexapod::experiment {

@@ -1,4 +1,4 @@
-#include "record.hpp"
+#include "hexapod/experiment/record.hpp"
 
 #include <algorithm>
 #include <cmath>

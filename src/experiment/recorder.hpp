@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "hexapod/dds/context.hpp"
-#include "hexapod/posture.hpp"
-#include "record.hpp"
+#include "hexapod/core/posture.hpp"
+#include "hexapod/experiment/record.hpp"
 
 namespace hexapod::experiment {
 

@@ -1,4 +1,4 @@
-#include "run.hpp"
+#include "hexapod/experiment/run.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -9,8 +9,8 @@
 #include <memory>
 #include <thread>
 
-#include "child_process.hpp"
-#include "hexapod/posture.hpp"
+#include "hexapod/proc/child_process.hpp"
+#include "hexapod/core/posture.hpp"
 #include "recorder.hpp"
 
 namespace hexapod::experiment {
@@ -39,7 +39,7 @@ std::string describe_status(int rc) {
   return "exit status " + std::to_string(rc);
 }
 
-std::string failure(const ChildProcess& p, const std::string& what) {
+std::string failure(const proc::ChildProcess& p, const std::string& what) {
   return p.name() + " " + what + " (log " + p.log_path() + "):\n" + p.log_tail();
 }
 
@@ -87,7 +87,7 @@ RunResult run_one(const RunSpec& spec, const RunConfig& c, const RobotModel& mod
     auto control_args = common_args(c, "hexapod_control");
     control_args.insert(control_args.end(), {"--controller", spec.controller, "--lockstep"});
     if (!c.posture_law.empty()) control_args.insert(control_args.end(), {"--posture-law", c.posture_law});
-    ChildProcess control(control_args, env, stem + ".control.log");
+    proc::ChildProcess control(control_args, env, stem + ".control.log");
     // Matched within 15 s, polling so that a control service that dies at start-up is seen at once.
     bool matched = false;
     for (int k = 0; k < 300 && !matched; ++k) {
@@ -109,7 +109,7 @@ RunResult run_one(const RunSpec& spec, const RunConfig& c, const RobotModel& mod
                                              "--wait-subscribers", "2"});  // control and this recorder
     if (!res.png_path.empty()) gateway_args.insert(gateway_args.end(), {"--render", res.png_path});
     gateway_args.insert(gateway_args.end(), c.gateway_args.begin(), c.gateway_args.end());
-    ChildProcess gateway(gateway_args, env, stem + ".gateway.log");
+    proc::ChildProcess gateway(gateway_args, env, stem + ".gateway.log");
 
     // Start-up: the gateway's first joint state goes out before discovery has matched every
     // endpoint, so the control service can see a joint state without its IMU sample, report

@@ -1,4 +1,4 @@
-#include "stats.hpp"
+#include "hexapod/experiment/stats.hpp"
 
 #include <array>
 #include <cmath>

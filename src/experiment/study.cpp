@@ -1,4 +1,4 @@
-#include "study.hpp"
+#include "hexapod/experiment/study.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -9,7 +9,7 @@
 #include <thread>
 #include <tuple>
 
-#include "stats.hpp"
+#include "hexapod/experiment/stats.hpp"
 
 namespace hexapod::experiment {
 namespace {

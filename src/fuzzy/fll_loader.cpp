@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "fuzzy_model.hpp"
-#include "hexapod/fuzzy.hpp"
+#include "hexapod/fuzzy/gain_scheduler.hpp"
 
 namespace hexapod::detail {
 namespace {

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "fuzzy_model.hpp"
-#include "hexapod/fuzzy.hpp"
+#include "hexapod/fuzzy/gain_scheduler.hpp"
 
 namespace hexapod {
 namespace {

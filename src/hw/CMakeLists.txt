@@ -1,4 +1,4 @@
-# Backend-independent hardware pieces: last-line safety and the loopback backend.
-add_library(hexapod_hw safety.cpp loopback.cpp)
-target_link_libraries(hexapod_hw PUBLIC hexapod_core PRIVATE hexapod_warnings)
-set_target_properties(hexapod_hw PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The hardware interface every backend implements, last-line safety, and the loopback backend.
+hexapod_library(hexapod_hw AREA hw
+  SOURCES hardware.cpp safety.cpp loopback.cpp
+  PUBLIC hexapod_core)

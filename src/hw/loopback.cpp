@@ -1,8 +1,8 @@
-#include "hexapod/loopback.hpp"
+#include "hexapod/hw/loopback.hpp"
 
 #include <Eigen/Geometry>
 
-#include "hexapod/kinematics.hpp"
+#include "hexapod/core/kinematics.hpp"
 
 namespace hexapod::hw {
 namespace {

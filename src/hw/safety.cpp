@@ -1,20 +1,9 @@
-#include "hexapod/safety.hpp"
+#include "hexapod/hw/safety.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace hexapod::hw {
-
-const char* to_string(HwResult r) {
-  switch (r) {
-    case HwResult::kOk: return "ok";
-    case HwResult::kTimeout: return "timeout";
-    case HwResult::kBusError: return "bus error";
-    case HwResult::kFault: return "fault";
-    case HwResult::kClosed: return "closed";
-  }
-  return "unknown";
-}
 
 SafetyFilter::SafetyFilter(const RobotModel& model, double speed_fraction)
     : model_(model), speed_fraction_(std::clamp(speed_fraction, 1e-3, 1.0)) {

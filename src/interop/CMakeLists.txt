@@ -1,27 +1,14 @@
-# Interoperability: a Cyclone DDS client (second vendor, C) and the URDF generator.
+# Interoperability: a Cyclone DDS client (the second vendor, in C) built from the same IDL.
 
 # --- Cyclone DDS types: idl/ rewritten to ROS 2 wire names, then idlc ------------------------------
 find_package(CycloneDDS REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
-# The same list as src/msgs: every type our topics carry, with what they include.
-set(HEXAPOD_WIRE_IDL_FILES
-  builtin_interfaces/msg/Time.idl
-  std_msgs/msg/Header.idl
-  geometry_msgs/msg/Point.idl
-  geometry_msgs/msg/Point32.idl
-  geometry_msgs/msg/Polygon.idl
-  geometry_msgs/msg/Quaternion.idl
-  geometry_msgs/msg/Vector3.idl
-  sensor_msgs/msg/JointState.idl
-  sensor_msgs/msg/Imu.idl
-  hexapod_msgs/msg/StabilityState.idl
-  hexapod_msgs/msg/GaitCommand.idl
-  hexapod_msgs/msg/GaitState.idl)
+include("${PROJECT_SOURCE_DIR}/idl/idl_files.cmake")
 set(wire_dir "${CMAKE_CURRENT_BINARY_DIR}/wire_idl")
 file(MAKE_DIRECTORY "${wire_dir}")
 set(wire_files "")
-foreach(rel IN LISTS HEXAPOD_WIRE_IDL_FILES)
+foreach(rel IN LISTS HEXAPOD_IDL_FILES)
   get_filename_component(rel_dir "${rel}" DIRECTORY)
   add_custom_command(
     OUTPUT "${wire_dir}/${rel}"
@@ -44,13 +31,3 @@ target_include_directories(hexapod_cyclone_msgs SYSTEM PUBLIC "${CMAKE_CURRENT_B
 add_executable(hexapod_cyclone_client cyclone_client/main.c cyclone_client/checks.c)
 target_link_libraries(hexapod_cyclone_client PRIVATE hexapod_cyclone_msgs m hexapod_warnings)
 set_target_properties(hexapod_cyclone_client PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
-
-# --- URDF from the robot description ---------------------------------------------------------------
-find_package(CLI11 REQUIRED)
-add_library(hexapod_urdf_gen STATIC urdf/urdf.cpp)
-target_include_directories(hexapod_urdf_gen PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/urdf>")
-target_link_libraries(hexapod_urdf_gen PUBLIC hexapod_core PRIVATE hexapod_warnings)
-
-add_executable(hexapod_urdf urdf/urdf_main.cpp)
-target_link_libraries(hexapod_urdf PRIVATE hexapod_urdf_gen CLI11::CLI11 hexapod_warnings)
-target_compile_definitions(hexapod_urdf PRIVATE HEXAPOD_DEFAULT_ROBOT="${HEXAPOD_CONFIG_DIR}/robot.yaml")

@@ -5,7 +5,7 @@
 #include <limits>
 #include <sstream>
 
-#include "hexapod/kinematics.hpp"
+#include "hexapod/core/kinematics.hpp"
 #include "hexapod/servo/position_loop.hpp"
 #include "hexapod/sim/errors.hpp"
 

@@ -7,14 +7,15 @@
 
 #include <CLI/CLI.hpp>
 
-#include "hexapod/model.hpp"
+#include "hexapod/core/model.hpp"
+#include "hexapod/core/paths.hpp"
 #include "hexapod/sim/mjcf.hpp"
 #include "hexapod/sim/render.hpp"
 #include "hexapod/sim/world.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Generate the MuJoCo model (MJCF) of the hexapod on an incline from config/robot.yaml"};
-  std::string robot_path = HEXAPOD_DEFAULT_ROBOT;
+  std::string robot_path = hexapod::data_path("config/robot.yaml");
   std::string out_path;
   std::string png_path;
   hexapod::sim::WorldSpec world;

@@ -3,30 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hexapod/dynamixel/units.hpp"
+#include "hexapod/core/units.hpp"
+#include "hexapod/servo/units.hpp"
 #include "hexapod/sim/errors.hpp"
 
 namespace hexapod::sim {
 
-namespace dxl = hexapod::dynamixel;
-
-static_assert(dxl::kUnitsPerRad == servo::kUnitsPerRad, "one 10-bit position unit for the bus and the servo model");
-static_assert(dxl::kSpeedUnitRadS == servo::kMovingSpeedUnitRadS, "one Moving Speed unit");
-
-std::uint16_t position_units(const JointSpec& joint, double q) {
-  if (!std::isfinite(q)) return dxl::kCentrePosition;
-  const double u = std::round(servo_units(joint, q));
-  return static_cast<std::uint16_t>(std::clamp(u, 0.0, static_cast<double>(dxl::kMaxPosition)));
-}
-
-double units_position(const JointSpec& joint, std::uint16_t units) {
-  const double servo_angle = (static_cast<double>(units) - dxl::kCentrePosition) / dxl::kUnitsPerRad;
-  return (servo_angle - joint.zero_offset) / joint.direction;
-}
-
-double servo_units(const JointSpec& joint, double q) {
-  return (joint.direction * q + joint.zero_offset) * dxl::kUnitsPerRad + dxl::kCentrePosition;
-}
+// One conversion for the simulated and the real servo (hexapod/servo/units.hpp).
+std::uint16_t position_units(const JointSpec& joint, double q) { return servo::q_to_units(joint, q).units; }
+double units_position(const JointSpec& joint, std::uint16_t units) { return servo::units_to_q(joint, units); }
+double servo_units(const JointSpec& joint, double q) { return servo::q_to_servo_units(joint, q); }
 
 ServoBank::ServoBank(const RobotModel& robot, const servo::ServoControl& control, double latency)
     : robot_(robot), latency_(latency) {
@@ -41,14 +27,13 @@ ServoBank::ServoBank(const RobotModel& robot, const servo::ServoControl& control
     if (j.direction != 1 && j.direction != -1) throw SimError("joint " + j.name + ": direction must be +1 or -1");
     const servo::ServoSettings& s = j.servo == ServoType::RX64 ? control.rx64 : control.rx28;
     table_[k] = s.table;
-    motor_[k] = servo::MotorSpec{j.max_torque, j.max_velocity, s.backlash_deg * M_PI / 180.0};
+    motor_[k] = servo::MotorSpec{j.max_torque, j.max_velocity, deg_to_rad(s.backlash_deg)};
     if (const char* why = servo::check(motor_[k]); *why != '\0') throw SimError("joint " + j.name + ": " + why);
   }
 }
 
 double ServoBank::setpoint(std::size_t k) const {
-  const JointSpec& j = robot_.joint(k);
-  return ((loop_[k].setpoint - dxl::kCentrePosition) / dxl::kUnitsPerRad - j.zero_offset) / j.direction;
+  return servo::servo_units_to_q(robot_.joint(k), loop_[k].setpoint);
 }
 
 void ServoBank::reset(const std::array<double, kJoints>& q) {
@@ -101,7 +86,7 @@ void ServoBank::step(double t, double dt, const std::array<double, kJoints>& q, 
       torque[k] = 0.0;
       continue;
     }
-    const double speed = j.direction * dq[k] * dxl::kUnitsPerRad;
+    const double speed = j.direction * dq[k] * servo::kUnitsPerRad;
     torque[k] = j.direction * servo::loaded_step(table_[k], motor_[k], goal_[k], present, speed, dt, loop_[k]);
   }
 }

@@ -6,8 +6,8 @@
 
 #include <Eigen/Geometry>
 
-#include "hexapod/kinematics.hpp"
-#include "hexapod/stability.hpp"
+#include "hexapod/core/kinematics.hpp"
+#include "hexapod/core/stability.hpp"
 #include "hexapod/sim/errors.hpp"
 #include "hexapod/sim/imu.hpp"
 #include "hexapod/sim/render.hpp"
@@ -270,7 +270,7 @@ HwResult SimBackend::write(const hw::JointTargets& targets) {
     if (!std::isfinite(targets.position[k])) {
       ++s.rejected_commands;
       s.last_error = "command rejected: goal of " + robot_.joint(k).name + " is not finite";
-      return HwResult::kBusError;
+      return HwResult::kFault;  // as the Dynamixel backend: a refused goal, not a bus failure
     }
   }
   if (!s.servos.write(targets, s.world.data()->time)) ++s.dropped_commands;

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "alloc_counter.hpp"
-#include "hexapod/control_core.hpp"
-#include "hexapod/fuzzy.hpp"
+#include "hexapod/core/control_core.hpp"
+#include "hexapod/fuzzy/gain_scheduler.hpp"
 
 namespace hexapod {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hexapod/gait.hpp"
+#include "hexapod/core/gait.hpp"
 
 namespace hexapod {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hexapod/model.hpp"
+#include "hexapod/core/model.hpp"
 
 namespace hexapod {
 namespace {

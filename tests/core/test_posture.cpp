@@ -3,8 +3,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "hexapod/control_core.hpp"
-#include "hexapod/posture.hpp"
+#include "hexapod/core/control_core.hpp"
+#include "hexapod/core/posture.hpp"
 
 namespace hexapod {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "hexapod/control_core.hpp"
-#include "hexapod/stability.hpp"
+#include "hexapod/core/control_core.hpp"
+#include "hexapod/core/stability.hpp"
 
 namespace hexapod {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "hexapod/dds/context.hpp"
 #include "hexapod/dds/ros_time.hpp"
-#include "hexapod/model.hpp"
+#include "hexapod/core/model.hpp"
 #include "security_pki.hpp"
 
 namespace hexapod::dds::test {

@@ -1,7 +1,6 @@
 add_executable(hexapod_dynamixel_tests
   test_protocol.cpp
   test_packet_parser.cpp
-  test_units.cpp
   test_wit.cpp
   test_servo_bus_emulator.cpp
   test_serial_port.cpp
@@ -10,9 +9,8 @@ add_executable(hexapod_dynamixel_tests
   test_no_alloc.cpp
 )
 target_link_libraries(hexapod_dynamixel_tests PRIVATE
-  hexapod_dynamixel hexapod_dynamixel_emu GTest::gtest_main hexapod_warnings)
+  hexapod_dynamixel hexapod_emulator GTest::gtest_main hexapod_test_support hexapod_warnings)
 target_compile_definitions(hexapod_dynamixel_tests PRIVATE
-  HEXAPOD_CONFIG_DIR="${HEXAPOD_CONFIG_DIR}"
   HEXAPOD_SERVO_EMULATOR="$<TARGET_FILE:hexapod_servo_emulator>"
   HEXAPOD_IMU_EMULATOR="$<TARGET_FILE:hexapod_imu_emulator>")
 add_dependencies(hexapod_dynamixel_tests hexapod_servo_emulator hexapod_imu_emulator)
@@ -23,10 +21,8 @@ gtest_discover_tests(hexapod_dynamixel_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIM
 # it runs without --secure (test_dynamixel_security.cpp); start-up, relax and validity policy
 # (test_dynamixel_safety.cpp).
 add_executable(test_dynamixel_system test_dynamixel_system.cpp test_dynamixel_security.cpp test_dynamixel_safety.cpp)
-target_include_directories(test_dynamixel_system PRIVATE ../common)
-target_link_libraries(test_dynamixel_system PRIVATE hexapod_dds hexapod_core GTest::gtest_main hexapod_warnings)
+target_link_libraries(test_dynamixel_system PRIVATE hexapod_dds hexapod_core GTest::gtest_main hexapod_test_support hexapod_warnings)
 target_compile_definitions(test_dynamixel_system PRIVATE
-  HEXAPOD_CONFIG_DIR="${HEXAPOD_CONFIG_DIR}"
   HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>"
   HEXAPOD_SERVO_EMULATOR="$<TARGET_FILE:hexapod_servo_emulator>"
   HEXAPOD_IMU_EMULATOR="$<TARGET_FILE:hexapod_imu_emulator>"

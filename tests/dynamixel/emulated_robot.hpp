@@ -13,7 +13,7 @@
 
 #include "child_process.hpp"
 #include "hexapod/dynamixel/backend.hpp"
-#include "hexapod/model.hpp"
+#include "hexapod/core/model.hpp"
 #include "servo_log.hpp"
 
 namespace hexapod::test {

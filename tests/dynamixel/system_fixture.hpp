@@ -16,7 +16,7 @@
 
 #include "child_process.hpp"
 #include "hexapod/dds/context.hpp"
-#include "hexapod/model.hpp"
+#include "hexapod/core/model.hpp"
 #include "process.hpp"
 #include "servo_log.hpp"
 

@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "emulated_robot.hpp"
-#include "hexapod/dynamixel/units.hpp"
+#include "hexapod/servo/units.hpp"
 
 namespace dx = hexapod::dynamixel;
 using hexapod::kJoints;
@@ -17,7 +17,7 @@ using hexapod::test::read_sync_log;
 using hexapod::test::wait_for_sync_log;
 
 namespace {
-constexpr double kDeg = dx::kPi / 180.0;
+constexpr double kDeg = hexapod::kDegToRad;
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -50,7 +50,7 @@ TEST_F(EmulatedRobot, StartFindsAllEighteenAndReadReturnsPositionsAndAttitude) {
   } while (!st.imu.valid && seconds_since(t0) < 2.0);
   EXPECT_EQ(r, HwResult::kOk) << backend->last_error();
   for (std::size_t k = 0; k < kJoints; ++k) {
-    EXPECT_NEAR(st.position[k], dx::units_to_q(model_.joint(k), 600), 1e-12) << model_.joint(k).name;
+    EXPECT_NEAR(st.position[k], hexapod::servo::units_to_q(model_.joint(k), 600), 1e-12) << model_.joint(k).name;
   }
   ASSERT_TRUE(st.imu.valid);
   EXPECT_NEAR(st.imu.gamma, 5 * kDeg, 1e-3);
@@ -121,11 +121,11 @@ TEST_F(EmulatedRobot, WriteMovesTheVirtualServosWithOneSyncWrite) {
     ASSERT_EQ(backend->write(t), HwResult::kOk);
     worst = 0.0;
     for (std::size_t k = 0; k < kJoints; ++k) worst = std::max(worst, std::fabs(st.position[k] - t.position[k]));
-    if (worst <= 1.5 / dx::kUnitsPerRad + 1e-9) break;
+    if (worst <= 1.5 / hexapod::servo::kUnitsPerRad + 1e-9) break;
   }
   // Within the compliance margin (1 unit, the manual's default: the servo stops there) of the
   // goal, which is the target rounded to the unit (half a unit).
-  EXPECT_LE(worst, 1.5 / dx::kUnitsPerRad + 1e-9);
+  EXPECT_LE(worst, 1.5 / hexapod::servo::kUnitsPerRad + 1e-9);
   // The log shows the goals that reached the servos: goal first, then torque on, then goals.
   const auto log = wait_for_sync_log(log_path(), 3);
   ASSERT_GE(log.size(), 3u);
@@ -137,7 +137,7 @@ TEST_F(EmulatedRobot, WriteMovesTheVirtualServosWithOneSyncWrite) {
   ASSERT_EQ(last.values.size(), kJoints);
   for (const auto& [id, v] : last.values) {
     const auto k = static_cast<std::size_t>(joint_of_id(id));
-    EXPECT_EQ(v, dx::q_to_units(model_.joint(k), t.position[k]).units) << model_.joint(k).name;
+    EXPECT_EQ(v, hexapod::servo::q_to_units(model_.joint(k), t.position[k]).units) << model_.joint(k).name;
   }
   // Bytes of a steady cycle: 18 READ_DATA (8 B) + 1 round-robin READ (8 B) + SYNC_WRITE
   // (8 + 18 * 3 = 62 B) out; 19 status packets of 10 B back.
@@ -167,7 +167,7 @@ TEST_F(EmulatedRobot, NanNeverReachesTheBus) {
   EXPECT_EQ(log[0].address, 30);
   for (const auto& [id, v] : log[0].values) {
     const auto k = static_cast<std::size_t>(joint_of_id(id));
-    EXPECT_EQ(v, dx::q_to_units(model_.joint(k), 0.0).units);
+    EXPECT_EQ(v, hexapod::servo::q_to_units(model_.joint(k), 0.0).units);
   }
   EXPECT_EQ(log[1].address, 24);
 }
@@ -215,7 +215,7 @@ TEST_F(EmulatedRobot, CorruptedBytesAreRetriedAndNeverDecodedWrong) {
     const HwResult r = backend->read(0.0, st);
     ok += r == HwResult::kOk ? 1 : 0;
     for (std::size_t k = 0; k < kJoints; ++k) {
-      ASSERT_NEAR(st.position[k], dx::units_to_q(model_.joint(k), 700), 1e-12) << "cycle " << i;
+      ASSERT_NEAR(st.position[k], hexapod::servo::units_to_q(model_.joint(k), 700), 1e-12) << "cycle " << i;
     }
   }
   EXPECT_GE(ok, 35);  // retries recover almost every corrupted reply
@@ -281,12 +281,12 @@ TEST_F(EmulatedRobot, StopGoesToTheSafePoseSlowlyThenTorqueOff) {
   // ... goal, torque on, moving speed, safe goal, moving speed back to 0 (maximum), torque off.
   const auto n = log.size();
   EXPECT_EQ(log[n - 4].address, 32);
-  EXPECT_EQ(log[n - 4].values[0].second, dx::dq_to_moving_speed(3.0));
+  EXPECT_EQ(log[n - 4].values[0].second, hexapod::servo::dq_to_moving_speed(3.0));
   EXPECT_EQ(log[n - 3].address, 30);
   for (const auto& [id, v] : log[n - 3].values) {
     const auto k = static_cast<std::size_t>(joint_of_id(id));
     const double q = std::clamp((*backend->safe_pose())[k], model_.joint(k).lower, model_.joint(k).upper);
-    EXPECT_EQ(v, dx::q_to_units(model_.joint(k), q).units);
+    EXPECT_EQ(v, hexapod::servo::q_to_units(model_.joint(k), q).units);
   }
   EXPECT_EQ(log[n - 2].address, 32);
   EXPECT_EQ(log[n - 1].address, 24);

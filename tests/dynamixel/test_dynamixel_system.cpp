@@ -11,7 +11,7 @@
 #include <set>
 #include <thread>
 
-#include "hexapod/kinematics.hpp"
+#include "hexapod/core/kinematics.hpp"
 #include "system_fixture.hpp"
 
 namespace hexapod::test {

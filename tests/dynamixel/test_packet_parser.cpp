@@ -5,7 +5,7 @@
 #include <random>
 #include <vector>
 
-#include "hexapod/dynamixel/packet_parser.hpp"
+#include "hexapod/protocol/packet_parser.hpp"
 
 namespace dx = hexapod::dynamixel;
 

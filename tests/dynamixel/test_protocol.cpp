@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "hexapod/dynamixel/protocol.hpp"
+#include "hexapod/protocol/dynamixel.hpp"
 
 namespace dx = hexapod::dynamixel;
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "hexapod/dynamixel/packet_parser.hpp"
-#include "hexapod/dynamixel/servo_bus_emulator.hpp"
+#include "hexapod/protocol/packet_parser.hpp"
+#include "hexapod/emulator/servo_bus_emulator.hpp"
 
 namespace dx = hexapod::dynamixel;
 
@@ -134,7 +134,7 @@ TEST(ServoBusEmulator, PresentPositionIsTheSharedLoopsUnloadedMotion) {
   t.cw_compliance_margin = t.ccw_compliance_margin = 6;
   t.cw_compliance_slope = t.ccw_compliance_slope = 16;
   t.moving_speed = 200;
-  const hexapod::servo::MotorSpec m{2.5, 280.0 * hexapod::servo::kPi / 180.0, 0.5 * hexapod::servo::kPi / 180.0};
+  const hexapod::servo::MotorSpec m{2.5, hexapod::deg_to_rad(280.0), hexapod::deg_to_rad(0.5)};
   hexapod::servo::LoopState s;
   double present = 512.0;
   hexapod::servo::hold(present, s);

@@ -5,7 +5,7 @@
 #include <random>
 #include <vector>
 
-#include "hexapod/dynamixel/wit.hpp"
+#include "hexapod/protocol/wit.hpp"
 
 namespace wit = hexapod::wit;
 

@@ -99,7 +99,7 @@ TEST(Headline, On26DegUphillFuzzyKeepsTheTrueMarginWhereNoControlSlidesBack) {
   }
 }
 
-// The study runs in-process (src/experiment/inproc.hpp): the same control core, safety filter and
+// The study runs in-process (include/hexapod/experiment/inproc.hpp): the same control core, safety filter and
 // simulator in the gateway's lockstep order. It must give what the processes give.
 TEST(Headline, InProcessRunMatchesTheDdsRunOfTheSameCombination) {
   const std::vector<std::string> common{"--slopes", "18", "--controllers", "fuzzy", "--duration", "12"};

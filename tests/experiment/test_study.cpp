@@ -11,11 +11,11 @@
 
 #include <gtest/gtest.h>
 
-#include "hexapod/fuzzy.hpp"
-#include "inproc.hpp"
+#include "hexapod/fuzzy/gain_scheduler.hpp"
+#include "hexapod/experiment/inproc.hpp"
 #include "process.hpp"
-#include "stats.hpp"
-#include "study.hpp"
+#include "hexapod/experiment/stats.hpp"
+#include "hexapod/experiment/study.hpp"
 
 namespace hexapod::experiment {
 namespace {
@@ -23,7 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const RobotModel& robot() {
-  static const RobotModel m = load_robot_model(HEXAPOD_TEST_ROBOT);
+  static const RobotModel m = load_robot_model(HEXAPOD_DEFAULT_ROBOT_FILE);
   return m;
 }
 

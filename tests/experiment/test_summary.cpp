@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "record.hpp"
+#include "hexapod/experiment/record.hpp"
 
 namespace hexapod::experiment {
 namespace {
@@ -123,7 +123,7 @@ TEST(Summary, SummaryCsvHasExactlyTheIssueColumns) {
 }
 
 TEST(Summary, RunCsvHasOneLinePerStabilitySampleAndNamesTheLegs) {
-  const RobotModel model = load_robot_model(HEXAPOD_TEST_ROBOT);
+  const RobotModel model = load_robot_model(HEXAPOD_DEFAULT_ROBOT_FILE);
   std::vector<Row> rows{make_row(0, 2, 0, 0.05), make_row(1, 2, 0, 0.05)};
   rows[0].contact = {true, false, true, false, true, false};
   Row imu_only;  // an IMU sample whose stability sample never came: not a line

@@ -3,9 +3,7 @@ add_executable(test_fuzzy
   test_gain_shape.cpp
   test_errors.cpp
   test_allocations.cpp
-  alloc_count.cpp
 )
 # fuzzylite directly too: it is the reference engine of the cross-check.
-target_link_libraries(test_fuzzy PRIVATE hexapod_fuzzy PkgConfig::FUZZYLITE GTest::gtest_main hexapod_warnings)
-target_compile_definitions(test_fuzzy PRIVATE HEXAPOD_CONFIG_DIR="${HEXAPOD_CONFIG_DIR}")
+target_link_libraries(test_fuzzy PRIVATE hexapod_fuzzy PkgConfig::FUZZYLITE GTest::gtest_main hexapod_test_support hexapod_warnings)
 gtest_discover_tests(test_fuzzy DISCOVERY_TIMEOUT 30)

@@ -8,7 +8,7 @@
 #include <limits>
 
 #include "fuzzy_test_util.hpp"
-#include "hexapod/fuzzy.hpp"
+#include "hexapod/fuzzy/gain_scheduler.hpp"
 
 namespace hexapod {
 namespace {

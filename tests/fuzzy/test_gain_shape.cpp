@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "fuzzy_test_util.hpp"
-#include "hexapod/fuzzy.hpp"
+#include "hexapod/fuzzy/gain_scheduler.hpp"
 
 namespace hexapod {
 namespace {

@@ -1,4 +1,3 @@
 add_executable(test_hw test_safety.cpp test_loopback.cpp)
-target_link_libraries(test_hw PRIVATE hexapod_hw GTest::gtest_main hexapod_warnings)
-target_compile_definitions(test_hw PRIVATE HEXAPOD_CONFIG_DIR="${HEXAPOD_CONFIG_DIR}")
+target_link_libraries(test_hw PRIVATE hexapod_hw GTest::gtest_main hexapod_test_support hexapod_warnings)
 gtest_discover_tests(test_hw DISCOVERY_TIMEOUT 30)

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "hexapod/kinematics.hpp"
-#include "hexapod/loopback.hpp"
+#include "hexapod/core/kinematics.hpp"
+#include "hexapod/hw/loopback.hpp"
 
 namespace hexapod::hw {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hexapod/safety.hpp"
+#include "hexapod/hw/safety.hpp"
 
 namespace hexapod::hw {
 namespace {

@@ -20,5 +20,5 @@ set_tests_properties(idl_check_rejects_missing_default PROPERTIES
   PASS_REGULAR_EXPRESSION "FAIL geometry_msgs/msg/Quaternion.idl: differs")
 
 add_executable(test_msgs test_msgs.cpp)
-target_link_libraries(test_msgs PRIVATE hexapod_dds GTest::gtest_main hexapod_warnings)
+target_link_libraries(test_msgs PRIVATE hexapod_dds GTest::gtest_main hexapod_test_support hexapod_warnings)
 gtest_discover_tests(test_msgs)

@@ -4,8 +4,7 @@
 # --- URDF -------------------------------------------------------------------------------------------
 find_package(urdfdom REQUIRED)
 add_executable(test_urdf test_urdf.cpp)
-target_link_libraries(test_urdf PRIVATE hexapod_urdf_gen urdfdom::urdfdom_model GTest::gtest_main hexapod_warnings)
-target_compile_definitions(test_urdf PRIVATE HEXAPOD_DEFAULT_ROBOT_FILE="${HEXAPOD_CONFIG_DIR}/robot.yaml")
+target_link_libraries(test_urdf PRIVATE hexapod_urdf_gen urdfdom::urdfdom_model GTest::gtest_main hexapod_test_support hexapod_warnings)
 gtest_discover_tests(test_urdf PROPERTIES LABELS interop)
 
 # check_urdf (liburdfdom-tools) on what hexapod_urdf writes.
@@ -25,15 +24,11 @@ set_tests_properties(urdf_rejects_a_missing_robot_file PROPERTIES LABELS interop
 find_program(HEXAPOD_IP ip PATHS /usr/sbin /sbin REQUIRED)
 function(hexapod_interop_process_test name)
   add_executable(${name} ${ARGN})
-  target_include_directories(${name} PRIVATE ../common)
-  target_link_libraries(${name} PRIVATE hexapod_dds hexapod_core GTest::gtest_main hexapod_warnings)
+  target_link_libraries(${name} PRIVATE hexapod_dds hexapod_core GTest::gtest_main hexapod_test_support hexapod_warnings)
   target_compile_definitions(${name} PRIVATE
     HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>"
     HEXAPOD_CYCLONE_CLIENT="$<TARGET_FILE:hexapod_cyclone_client>"
-    HEXAPOD_IP="${HEXAPOD_IP}"
-    HEXAPOD_QOS_DIR="${HEXAPOD_QOS_DIR}"
-    HEXAPOD_DEFAULT_QOS_FILE="${HEXAPOD_QOS_DIR}/hexapod_qos.xml"
-    HEXAPOD_DEFAULT_ROBOT_FILE="${HEXAPOD_CONFIG_DIR}/robot.yaml")
+    HEXAPOD_IP="${HEXAPOD_IP}")
   add_dependencies(${name} hexapod_gateway hexapod_control hexapod_cmd hexapod_monitor hexapod_cyclone_client)
 endfunction()
 
@@ -68,11 +63,9 @@ gtest_discover_tests(test_network PROPERTIES TIMEOUT 150 LABELS interop RUN_SERI
 # service's namespaces. The loss is an nftables rule (this kernel has no sch_netem).
 find_program(HEXAPOD_NFT nft PATHS /usr/sbin /sbin REQUIRED)
 add_executable(test_lossy_network test_lossy_network.cpp)
-target_include_directories(test_lossy_network PRIVATE ../common)
-target_link_libraries(test_lossy_network PRIVATE hexapod_dds hexapod_core nlohmann_json::nlohmann_json GTest::gtest_main hexapod_warnings)
+target_link_libraries(test_lossy_network PRIVATE hexapod_dds hexapod_core nlohmann_json::nlohmann_json GTest::gtest_main hexapod_test_support hexapod_warnings)
 target_compile_definitions(test_lossy_network PRIVATE
-  HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>" HEXAPOD_IP="${HEXAPOD_IP}" HEXAPOD_NFT="${HEXAPOD_NFT}"
-  HEXAPOD_DEFAULT_ROBOT_FILE="${HEXAPOD_CONFIG_DIR}/robot.yaml")
+  HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>" HEXAPOD_IP="${HEXAPOD_IP}" HEXAPOD_NFT="${HEXAPOD_NFT}")
 add_dependencies(test_lossy_network hexapod_gateway hexapod_control hexapod_cmd hexapod_monitor)
 # RUN_SERIAL: its rates and deadlines are the measurement; a parallel job would skew them.
 gtest_discover_tests(test_lossy_network PROPERTIES TIMEOUT 180 LABELS reliability RUN_SERIAL TRUE)

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "hexapod/model.hpp"
+#include "hexapod/core/model.hpp"
 #include "process.hpp"
 
 namespace hexapod::interop_test {

@@ -12,9 +12,9 @@
 
 #include <Eigen/Geometry>
 
-#include "hexapod/kinematics.hpp"
-#include "hexapod/model.hpp"
-#include "urdf.hpp"
+#include "hexapod/core/kinematics.hpp"
+#include "hexapod/core/model.hpp"
+#include "hexapod/urdf/urdf.hpp"
 
 namespace hexapod::interop {
 namespace {

@@ -2,6 +2,5 @@
 # fault-injecting hardware double, command writers, gait command decoding, diagnostics names, the
 # monitor's view of the shared /diagnostics.
 add_executable(test_service test_policy.cpp test_gateway_core.cpp test_control_policy.cpp)
-target_link_libraries(test_service PRIVATE hexapod_service GTest::gtest_main hexapod_warnings)
-target_compile_definitions(test_service PRIVATE HEXAPOD_TEST_ROBOT="${HEXAPOD_CONFIG_DIR}/robot.yaml")
+target_link_libraries(test_service PRIVATE hexapod_service GTest::gtest_main hexapod_test_support hexapod_warnings)
 gtest_discover_tests(test_service DISCOVERY_TIMEOUT 30)

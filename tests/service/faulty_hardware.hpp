@@ -7,7 +7,7 @@
 #include <memory>
 #include <vector>
 
-#include "hexapod/hardware.hpp"
+#include "hexapod/hw/hardware.hpp"
 
 namespace hexapod::service::test {
 

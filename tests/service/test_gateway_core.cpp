@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "faulty_hardware.hpp"
-#include "hexapod/kinematics.hpp"
-#include "hexapod/loopback.hpp"
+#include "hexapod/core/kinematics.hpp"
+#include "hexapod/hw/loopback.hpp"
 #include "hexapod/service/gateway_core.hpp"
 
 namespace hexapod::service {
@@ -17,7 +17,7 @@ using hw::HwResult;
 constexpr double T = 0.02;
 
 const RobotModel& model() {
-  static const RobotModel m = load_robot_model(HEXAPOD_TEST_ROBOT);
+  static const RobotModel m = load_robot_model(HEXAPOD_DEFAULT_ROBOT_FILE);
   return m;
 }
 

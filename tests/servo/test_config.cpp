@@ -17,7 +17,7 @@ void expect_manual_defaults(const ServoSettings& s) {
 }
 
 TEST(ServoControlConfig, RobotYamlHoldsTheManualsInitialValues) {
-  const ServoControl c = load_servo_control(HEXAPOD_TEST_ROBOT);
+  const ServoControl c = load_servo_control(HEXAPOD_DEFAULT_ROBOT_FILE);
   expect_manual_defaults(c.rx28);
   expect_manual_defaults(c.rx64);
   EXPECT_DOUBLE_EQ(c.rx28.backlash_deg, kDefaultBacklashDeg);

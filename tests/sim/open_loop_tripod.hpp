@@ -7,8 +7,8 @@
 
 #include <cmath>
 
-#include "hexapod/kinematics.hpp"
-#include "hexapod/model.hpp"
+#include "hexapod/core/kinematics.hpp"
+#include "hexapod/core/model.hpp"
 
 namespace hexapod::sim::test {
 

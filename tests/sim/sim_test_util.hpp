@@ -6,14 +6,14 @@
 
 #include <gtest/gtest.h>
 
-#include "hexapod/kinematics.hpp"
-#include "hexapod/model.hpp"
+#include "hexapod/core/kinematics.hpp"
+#include "hexapod/core/model.hpp"
 #include "hexapod/sim/sim_backend.hpp"
 
 namespace hexapod::sim::test {
 
 inline const RobotModel& robot() {
-  static const RobotModel model = load_robot_model(HEXAPOD_TEST_ROBOT);
+  static const RobotModel model = load_robot_model(HEXAPOD_DEFAULT_ROBOT_FILE);
   return model;
 }
 

@@ -269,7 +269,7 @@ TEST(SimBackend, NonFiniteCommandIsRejectedAndNamed) {
   ASSERT_EQ(sim.start(), hw::HwResult::kOk);
   JointVector bad = stand();
   bad[7] = std::nan("");
-  EXPECT_EQ(sim.write(targets(bad)), hw::HwResult::kBusError);
+  EXPECT_EQ(sim.write(targets(bad)), hw::HwResult::kFault);  // the same contract as the Dynamixel backend
   EXPECT_NE(diag_message(sim).find(robot().joint(7).name), std::string::npos) << diag_message(sim);
   hw::RobotState s;
   EXPECT_EQ(sim.read(0.0, s), hw::HwResult::kOk);

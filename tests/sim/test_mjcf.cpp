@@ -9,7 +9,7 @@
 #include "hexapod/sim/errors.hpp"
 #include "hexapod/sim/mjcf.hpp"
 #include "hexapod/sim/world.hpp"
-#include "hexapod/stability.hpp"
+#include "hexapod/core/stability.hpp"
 #include "sim_test_util.hpp"
 
 namespace hexapod::sim::test {

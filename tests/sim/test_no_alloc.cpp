@@ -1,6 +1,6 @@
 // The gateway's tick calls write() and read(): neither allocates once the backend is running
 // (MuJoCo steps on its preallocated stack; the servo queue and IMU are fixed-size).
-#include "../common/alloc_counter.hpp"
+#include "alloc_counter.hpp"
 #include "open_loop_tripod.hpp"
 #include "sim_test_util.hpp"
 

@@ -2,7 +2,7 @@
 // (compliance, punch, torque limit, Moving Speed, backlash) in joint space.
 #include <cmath>
 
-#include "hexapod/dynamixel/units.hpp"
+#include "hexapod/servo/units.hpp"
 #include "hexapod/servo/position_loop.hpp"
 #include "hexapod/sim/errors.hpp"
 #include "hexapod/sim/servo.hpp"

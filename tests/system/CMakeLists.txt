@@ -1,11 +1,9 @@
 # Whole-system tests: the real executables as separate processes over Fast DDS.
 find_package(nlohmann_json REQUIRED)
 add_executable(test_system test_loop.cpp test_lockstep.cpp test_sigterm.cpp test_control_restart.cpp)
-target_include_directories(test_system PRIVATE ../common)
-target_link_libraries(test_system PRIVATE hexapod_dds hexapod_core nlohmann_json::nlohmann_json GTest::gtest_main hexapod_warnings)
+target_link_libraries(test_system PRIVATE hexapod_dds hexapod_core nlohmann_json::nlohmann_json GTest::gtest_main hexapod_test_support hexapod_warnings)
 target_compile_definitions(test_system PRIVATE
-  HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>"
-  HEXAPOD_DEFAULT_ROBOT_FILE="${HEXAPOD_CONFIG_DIR}/robot.yaml")
+  HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>")
 add_dependencies(test_system hexapod_gateway hexapod_control hexapod_cmd hexapod_monitor hexapod_experiment)
 # RUN_SERIAL: these tests assert deadline budgets (fault within 120 ms of a kill, hold before the
 # safe state); another process test on the same 2 cores adds its own load to what they measure.
@@ -13,11 +11,9 @@ gtest_discover_tests(test_system PROPERTIES TIMEOUT 120 LABELS system RUN_SERIAL
 
 # Reliability: 20 kill -9s of gateway or control at random moments of a walk.
 add_executable(test_kill_storm test_kill_storm.cpp)
-target_include_directories(test_kill_storm PRIVATE ../common)
-target_link_libraries(test_kill_storm PRIVATE hexapod_dds hexapod_core GTest::gtest_main hexapod_warnings)
+target_link_libraries(test_kill_storm PRIVATE hexapod_dds hexapod_core GTest::gtest_main hexapod_test_support hexapod_warnings)
 target_compile_definitions(test_kill_storm PRIVATE
-  HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>"
-  HEXAPOD_DEFAULT_ROBOT_FILE="${HEXAPOD_CONFIG_DIR}/robot.yaml")
+  HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>")
 add_dependencies(test_kill_storm hexapod_gateway hexapod_control)
 # RUN_SERIAL: per-round budgets (see test_system); 300 s: the shared-memory storm may restart both
 # services in some rounds (15 s recovery limit each).

@@ -19,7 +19,7 @@
 #include <set>
 #include <thread>
 
-#include "hexapod/kinematics.hpp"
+#include "hexapod/core/kinematics.hpp"
 #include "robot_fixture.hpp"
 
 namespace hexapod::system_test {

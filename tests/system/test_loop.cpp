@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "hexapod/kinematics.hpp"
+#include "hexapod/core/kinematics.hpp"
 #include "robot_fixture.hpp"
 
 namespace hexapod::system_test {

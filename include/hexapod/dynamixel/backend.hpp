@@ -19,13 +19,13 @@
 #include <string>
 #include <vector>
 
-#include "hexapod/dynamixel/packet_parser.hpp"
+#include "hexapod/core/model.hpp"
 #include "hexapod/dynamixel/serial_port.hpp"
-#include "hexapod/dynamixel/units.hpp"
-#include "hexapod/dynamixel/wit.hpp"
-#include "hexapod/hardware.hpp"
-#include "hexapod/model.hpp"
+#include "hexapod/hw/hardware.hpp"
+#include "hexapod/protocol/packet_parser.hpp"
+#include "hexapod/protocol/wit.hpp"
 #include "hexapod/servo/config.hpp"
+#include "hexapod/servo/units.hpp"
 
 namespace hexapod::dynamixel {
 
@@ -97,6 +97,7 @@ class DynamixelBackend final : public hw::HardwareInterface {
   Tx send(const Packet& p);
   bool read_positions(hw::RobotState& out, hw::HwResult& worst);
   void read_round_robin(hw::HwResult& worst);
+  hw::HwResult open_imu();  // imu_link.cpp; closes the ports on failure
   hw::HwResult read_imu(double now, hw::RobotState& out);
   Tx sync_write_words(std::uint8_t address, const std::array<std::uint16_t, kJoints>& values);
   Tx sync_write_byte(std::uint8_t address, std::uint8_t value);

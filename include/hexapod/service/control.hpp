@@ -9,8 +9,8 @@
 #include <memory>
 #include <string>
 
-#include "hexapod/model.hpp"
-#include "hexapod/posture.hpp"
+#include "hexapod/core/model.hpp"
+#include "hexapod/core/posture.hpp"
 #include "hexapod/service/options.hpp"
 
 namespace hexapod::service {

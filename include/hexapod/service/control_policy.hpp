@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-#include "hexapod/gait.hpp"
+#include "hexapod/core/gait.hpp"
 
 namespace hexapod::service {
 

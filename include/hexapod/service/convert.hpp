@@ -7,8 +7,8 @@
 
 #include "builtin_interfaces/msg/Time.h"
 #include "diagnostic_msgs/msg/DiagnosticArray.h"
-#include "hexapod/control_core.hpp"
-#include "hexapod/hardware.hpp"
+#include "hexapod/core/control_core.hpp"
+#include "hexapod/hw/hardware.hpp"
 #include "hexapod_msgs/msg/GaitCommand.h"
 #include "hexapod_msgs/msg/GaitState.h"
 #include "hexapod_msgs/msg/JointCommand.h"

@@ -10,8 +10,8 @@
 #include <memory>
 #include <string>
 
-#include "hexapod/hardware.hpp"
-#include "hexapod/model.hpp"
+#include "hexapod/hw/hardware.hpp"
+#include "hexapod/core/model.hpp"
 #include "hexapod/service/gateway_core.hpp"
 #include "hexapod/service/options.hpp"
 #include "hexapod_msgs/msg/SimTruth.h"

@@ -18,9 +18,9 @@
 
 #include <cstdint>
 
-#include "hexapod/hardware.hpp"
-#include "hexapod/model.hpp"
-#include "hexapod/safety.hpp"
+#include "hexapod/hw/hardware.hpp"
+#include "hexapod/core/model.hpp"
+#include "hexapod/hw/safety.hpp"
 
 namespace hexapod::service {
 

@@ -1,6 +1,6 @@
 // The Dynamixel RX-28 / RX-64 position loop, in one place for the MuJoCo simulator
-// (src/sim/servo.cpp) and the servo bus emulator (src/dynamixel/servo_bus_emulator.cpp), so the
-// simulated and the emulated servo cannot drift apart. Pure: standard library only, no heap.
+// (src/sim/servo.cpp) and the servo bus emulator (src/emulator/servo_bus_emulator.cpp), so the
+// simulated and the emulated servo cannot drift apart. Pure: no heap.
 //
 // Sources (ROBOTIS e-manual; the figures marked "manual" are theirs, "chosen" are ours):
 //   [RX-28]  https://emanual.robotis.com/docs/en/dxl/rx/rx-28/  "RX-28" (control table, initial values)
@@ -44,13 +44,10 @@
 
 #include <cstdint>
 
+#include "hexapod/servo/units.hpp"
+
 namespace hexapod::servo {
 
-inline constexpr double kPi = 3.14159265358979323846;
-inline constexpr double kUnitsPerRad = 1023.0 / (300.0 * kPi / 180.0);  // about 195.4 (manual: 0..1023 over 300 deg)
-inline constexpr double kMovingSpeedUnitRadS = 0.111 * 2.0 * kPi / 60.0;  // 0.111 rpm (manual)
-inline constexpr std::uint16_t kMaxPosition = 1023;
-inline constexpr std::uint16_t kMaxRegister = 1023;  // Moving Speed, Torque Limit, Punch, Max Torque
 
 // The control-table values that shape the position loop, in register units. Defaults: the
 // e-manual's initial values, the same for RX-28 and RX-64 ([RX-28], [RX-64]).

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "hexapod/hardware.hpp"
+#include "hexapod/hw/hardware.hpp"
 
 namespace hexapod::sim {
 

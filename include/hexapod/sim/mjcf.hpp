@@ -18,7 +18,7 @@
 
 #include <Eigen/Geometry>
 
-#include "hexapod/model.hpp"
+#include "hexapod/core/model.hpp"
 
 namespace hexapod::sim {
 

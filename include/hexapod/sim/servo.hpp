@@ -1,6 +1,6 @@
 // Emulation of the Dynamixel RX-28/RX-64 position servos (STYLE.md item 5): what the simulated
 // robot executes is what a real servo would do with the same goal and control table.
-//   - goal and present position are 10-bit units over 300 deg (hexapod/dynamixel/units.hpp),
+//   - goal and present position are 10-bit units over 300 deg (hexapod/servo/units.hpp),
 //     through the joint's direction and zero offset; goals beyond the joint limits are clamped
 //     to them (the servo's CW/CCW angle limit registers hold the joint limits);
 //   - a command reaches the servo one bus latency after it was written;
@@ -15,8 +15,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "hexapod/hardware.hpp"
-#include "hexapod/model.hpp"
+#include "hexapod/hw/hardware.hpp"
+#include "hexapod/core/model.hpp"
 #include "hexapod/servo/config.hpp"
 #include "hexapod/servo/position_loop.hpp"
 

@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "hexapod/hardware.hpp"
-#include "hexapod/model.hpp"
+#include "hexapod/hw/hardware.hpp"
+#include "hexapod/core/model.hpp"
 #include "hexapod/servo/config.hpp"
 #include "hexapod/sim/mjcf.hpp"
 

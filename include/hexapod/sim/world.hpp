@@ -8,7 +8,7 @@
 
 #include <mujoco/mujoco.h>
 
-#include "hexapod/model.hpp"
+#include "hexapod/core/model.hpp"
 
 namespace hexapod::sim {
 

@@ -1,0 +1,48 @@
+# One target per folder: src/<area>/ holds its sources and private headers, include/hexapod/<area>/
+# its public headers.
+#
+#   hexapod_library(<name> AREA <area> SOURCES ... [PUBLIC deps...] [PRIVATE deps...])
+#
+# The dependency direction is enforced by the compiler, not by review: each library's headers are
+# reachable only through an include root of its own in the build tree
+# (<build>/include-roots/<area>/hexapod/<area> -> include/hexapod/<area>), and that root is a
+# usage requirement of the library. A source that includes hexapod/<x>/... without linking the
+# library of <x> (directly, or through a PUBLIC dependency) fails with "No such file or directory".
+# tests/layering checks that this holds.
+
+# The include root of one area's public headers, created at configure time.
+function(hexapod_include_root area out_var)
+  set(root "${PROJECT_BINARY_DIR}/include-roots/${area}")
+  if(NOT EXISTS "${root}/hexapod/${area}")
+    file(MAKE_DIRECTORY "${root}/hexapod")
+    file(CREATE_LINK "${PROJECT_SOURCE_DIR}/include/hexapod/${area}" "${root}/hexapod/${area}" SYMBOLIC)
+  endif()
+  set(${out_var} "${root}" PARENT_SCOPE)
+endfunction()
+
+function(hexapod_library name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "AREA" "SOURCES;PUBLIC;PRIVATE")
+  if(NOT arg_AREA OR NOT arg_SOURCES)
+    message(FATAL_ERROR "hexapod_library(${name}): AREA and SOURCES are required")
+  endif()
+  add_library(${name} STATIC ${arg_SOURCES})
+  add_library(hexapod::${arg_AREA} ALIAS ${name})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${arg_AREA})
+  if(EXISTS "${PROJECT_SOURCE_DIR}/include/hexapod/${arg_AREA}")
+    hexapod_include_root(${arg_AREA} root)
+    target_include_directories(${name} PUBLIC
+      "$<BUILD_INTERFACE:${root}>" "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+    install(DIRECTORY "${PROJECT_SOURCE_DIR}/include/hexapod/${arg_AREA}"
+      DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/hexapod" COMPONENT dev)
+  endif()
+  target_link_libraries(${name} PUBLIC ${arg_PUBLIC} PRIVATE ${arg_PRIVATE} $<BUILD_INTERFACE:hexapod_warnings>)
+  install(TARGETS ${name} EXPORT hexapodTargets ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}" COMPONENT dev)
+endfunction()
+
+# An executable of the project, installed into bin/.
+function(hexapod_executable name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBS")
+  add_executable(${name} ${arg_SOURCES})
+  target_link_libraries(${name} PRIVATE ${arg_LIBS} hexapod_warnings)
+  install(TARGETS ${name} RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+endfunction()

@@ -1,0 +1,52 @@
+// One run of the experiment in a single process: the same ControlCore, last-line SafetyFilter and
+// MuJoCo SimBackend (lockstep) that hexapod_control and hexapod_gateway --backend sim --lockstep
+// run, composed in the order of the gateway's lockstep loop (state -> tick -> safety -> write ->
+// one period of physics), without the DDS transport between them. The study's modes
+// (--max-slope, --gain-sweep, --seeds) run hundreds of runs; process start-up and discovery would
+// cost more than the physics. tests/experiment checks it against the DDS path.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hexapod/core/model.hpp"
+#include "hexapod/core/posture.hpp"
+#include "hexapod/servo/config.hpp"
+#include "record.hpp"
+
+namespace hexapod {
+class GainSchedule;
+}
+
+namespace hexapod::experiment {
+
+struct InprocSpec {
+  double slope_deg = 0.0;
+  double direction_deg = 0.0;     // uphill direction from the heading
+  ControllerMode controller = ControllerMode::kNone;
+  std::string controller_label;   // as reported (e.g. "linear-small", "linear x4")
+  PostureOptions posture;         // law (law_override) and custom gains
+  std::uint64_t seed = 1;         // IMU noise and the standing time before WALK
+  double duration_s = 20.0;       // simulated
+  double period_s = 0.02;
+  double bus_latency_s = -1.0;    // < 0: one period, as the gateway's sim backend
+  servo::ServoControl servo_control;  // robot.yaml's servo_control (the gateway's, with its flags)
+  double after_overturn_s = 1.0;
+  double max_start_delay_s = 0.5; // WALK after a seeded 0..this standing time
+};
+
+struct InprocResult {
+  bool ok = false;
+  std::string error;
+  std::vector<Row> rows;
+  RunSummary summary;
+  double wall_s = 0.0;
+};
+
+// Never throws; fuzzy may be null unless the controller is fuzzy.
+InprocResult run_inproc(const RobotModel& model, const GainSchedule* fuzzy, const InprocSpec& spec,
+                        const std::atomic<bool>& cancel);
+
+}  // namespace hexapod::experiment

@@ -1,0 +1,89 @@
+// The study's modes of hexapod_experiment, run in-process (inproc.hpp) on a pool of threads:
+//   grid       slopes x directions x controllers x seeds; every run's summary, then per group
+//              the mean and 95% CI over seeds (summary_ci.csv)
+//   max slope  per controller, direction and seed the steepest slope climbed, by bisection to
+//              the resolution; then per controller and direction the mean and 95% CI over seeds
+// A slope counts as climbed when the run neither overturned nor held its gait on a fault (the
+// step 2 guard timing out), completed at least min_cycles gait cycles, and the body advanced at
+// least min_progress of the gait's own advance (1.5 step lengths a cycle: steps 3 and 4), so
+// that a robot sliding back down while its legs cycle has not climbed. Bisection assumes that
+// what is climbed at one slope is climbed at every gentler one; runs.csv keeps every run, so a
+// violation can be seen.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hexapod/core/model.hpp"
+#include "hexapod/core/posture.hpp"
+#include "inproc.hpp"
+#include "record.hpp"
+
+namespace hexapod::experiment {
+
+struct ControllerSpec {
+  std::string label;  // none, linear-small, linear-large, fuzzy, linear:KPX/KPY/KDX/KDY
+  ControllerMode mode = ControllerMode::kNone;
+  PostureOptions posture;
+};
+
+// Parses a controller name or "linear:KPX/KPY/KDX/KDY" (custom gains, Eqs. 13-14 units). The
+// posture law applies to all of them. Returns the reason on failure, empty on success.
+std::string parse_controller_spec(const std::string& text, const PostureOptions& base, ControllerSpec& out);
+
+struct StudyConfig {
+  std::string out_dir;
+  std::vector<std::uint64_t> seeds{1};
+  int jobs = 2;
+  double duration_s = 16.0;
+  double period_s = 0.02;
+  double bus_latency_s = -1.0;
+  servo::ServoControl servo_control;
+  std::uint32_t min_cycles = 3;
+  double min_progress = 0.5;
+  double max_slope_hi = 40.0;    // deg, upper end of the bisection (tried first)
+  double resolution_deg = 0.5;
+  double max_start_delay_s = 0.5;  // WALK after a seeded 0..this standing time
+  bool write_run_csv = true;     // DIR/<stem>.csv per grid run (max-slope runs write summaries only)
+  int csv_every = 1;             // keep every Nth period in those files; 0: write none
+};
+
+struct RunRecord {
+  InprocSpec spec;
+  RunSummary summary;
+  bool climbed = false;
+  std::string error;  // non-empty: the run failed
+  double wall_s = 0.0;
+};
+
+bool climbed(const RunSummary& s, std::uint32_t min_cycles, double min_progress, double step_length);
+
+using RunProgress = std::function<void(std::size_t done, std::size_t total, const RunRecord&)>;
+
+// Runs every (slope, direction, controller, seed); records in input order.
+std::vector<RunRecord> run_grid(const RobotModel& model, const GainSchedule* fuzzy, const std::vector<double>& slopes,
+                                const std::vector<double>& directions, const std::vector<ControllerSpec>& controllers,
+                                const StudyConfig& config, const std::atomic<bool>& cancel, const RunProgress& progress);
+
+struct MaxSlope {
+  std::string controller, posture_law;
+  double direction_deg = 0.0;
+  std::vector<double> per_seed;  // deg, one per seed
+  double mean = 0.0, ci_low = 0.0, ci_high = 0.0;
+  bool censored = false;         // some seed climbed even the upper end
+};
+
+std::vector<MaxSlope> run_max_slope(const RobotModel& model, const GainSchedule* fuzzy,
+                                    const std::vector<double>& directions, const std::vector<ControllerSpec>& controllers,
+                                    const StudyConfig& config, const std::atomic<bool>& cancel, const RunProgress& progress,
+                                    std::vector<RunRecord>& runs);
+
+// CSV writers (columns in the header line of each).
+void write_runs_csv(const std::string& path, const std::vector<RunRecord>& runs);
+void write_summary_ci_csv(const std::string& path, const std::vector<RunRecord>& runs);
+void write_max_slope_csv(const std::string& path, const std::vector<MaxSlope>& results);
+
+}  // namespace hexapod::experiment

@@ -1,0 +1,379 @@
+#include "hexapod/service/control.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "hexapod/core/control_core.hpp"
+#include "hexapod/dds/context.hpp"
+#include "hexapod/dds/rate_limited_log.hpp"
+#include "hexapod/dds/ros_time.hpp"
+#include "hexapod/dds/waiter.hpp"
+#include "hexapod/service/control_policy.hpp"
+#include "hexapod/service/convert.hpp"
+#include "hexapod/service/rate_loop.hpp"
+
+namespace hexapod::service {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace profiles = dds::profiles;
+namespace topics = dds::topics;
+
+}  // namespace
+
+struct ControlService::Impl {
+  Impl(ControlOptions opt, const RobotModel& m, const GainSchedule* fuzzy)
+      : o(std::move(opt)), model(m), core(model, o.controller, fuzzy, o.posture), dds(context_options(o.common)),
+        js_reader(dds.create_reader<sensor_msgs::msg::JointState>(topics::kJointStates, profiles::kSensorStream.reader,
+                                                                  {{}, {}, [this] { on_joint_state(); }, {}})),
+        imu_reader(dds.create_reader<sensor_msgs::msg::Imu>(topics::kImu, profiles::kSensorStream.reader,
+                                                            {{}, {}, [this] { on_imu(); }, {}})),
+        gait_reader(dds.create_reader<hexapod_msgs::msg::GaitCommand>(topics::kGaitCommand, profiles::kGaitCommand.reader)),
+        diag_reader(dds.create_reader<diagnostic_msgs::msg::DiagnosticArray>(topics::kDiagnostics, profiles::kDiagnostics.reader)),
+        cmd_writer(dds.create_writer<hexapod_msgs::msg::JointCommand>(topics::kJointCommands, profiles::kCommandStream.writer)),
+        stability_writer(dds.create_writer<hexapod_msgs::msg::StabilityState>(topics::kStability, profiles::kStability.writer)),
+        gait_writer(dds.create_writer<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.writer)),
+        sensors(std::chrono::duration<double>(o.common.period()).count(), o.lockstep, o.lockstep_timeout) {
+    // Gait commands do not wake the loop: run() takes them once per period, so a command storm
+    // costs a bounded batch per period (the reader holds at most 256) and no wake-ups; the waiter
+    // only paces run() and wakes it on stop().
+    cmd.position().assign(kJoints, 0.0);
+    js.name().reserve(kJoints);
+    js.position().reserve(kJoints);
+    js.velocity().reserve(kJoints);
+    js.effort().reserve(kJoints);
+    stability.support_polygon().points().reserve(kLegs);
+    period = std::chrono::duration<double>(o.common.period()).count();
+  }
+
+  // Joint states drive the tick from Fast DDS's receive thread: one thread wake-up less per
+  // cycle than a WaitSet (the loop latency). Everything else runs in run()'s thread;
+  // `mutex` keeps the two apart; ticks happen only while run() runs (not during construction).
+  ~Impl() {
+    std::lock_guard<std::mutex> lock(mutex);
+    ticking = false;
+  }
+  void on_joint_state();
+  void on_imu();
+  int run();
+  void handle_gait_commands(double now);
+  void handle_joint_state(double now);
+  void watch_sensors(double now);
+  void watch_gateway();
+  void publish_gait_state();
+
+  std::mutex mutex;     // declared before dds: outlives the receive threads
+  bool ticking = false;  // guarded by mutex
+  ControlOptions o;
+  const RobotModel& model;
+  ControlCore core;
+  dds::Context dds;
+  dds::Reader<sensor_msgs::msg::JointState> js_reader;
+  dds::Reader<sensor_msgs::msg::Imu> imu_reader;
+  dds::Reader<hexapod_msgs::msg::GaitCommand> gait_reader;
+  dds::Reader<diagnostic_msgs::msg::DiagnosticArray> diag_reader;
+  dds::Writer<hexapod_msgs::msg::JointCommand> cmd_writer;
+  dds::Writer<hexapod_msgs::msg::StabilityState> stability_writer;
+  dds::Writer<hexapod_msgs::msg::GaitState> gait_writer;
+  dds::Waiter waiter;
+  std::atomic<bool> stopping{false};
+
+  sensor_msgs::msg::JointState js;
+  sensor_msgs::msg::Imu imu;
+  hexapod_msgs::msg::JointCommand cmd;
+  hexapod_msgs::msg::StabilityState stability;
+  hexapod_msgs::msg::GaitState gait;
+  std::vector<dds::Sample<hexapod_msgs::msg::GaitCommand>> gait_commands;
+  Stability s;
+  JointVector q{}, goal{};
+
+  double period = 0.02;
+  Clock::time_point t0 = Clock::now();
+  SensorWatch sensors;
+  double last_gait_state = -1.0;
+  double last_verdict = -1.0;   // when a verdict was last published
+  bool verdict_pending = false;  // a verdict not yet published (a burst: at most one per period)
+  std::int64_t last_stamp_ns = -1;
+  std::int64_t imu_sample_ns = -1;  // stamp of the newest IMU sample, valid or not
+  bool js_pending = false;          // a joint state taken, not yet answered (lockstep: its IMU sample to come)
+  std::uint64_t js_seq = 0;         // its DDS sequence number, which the command answers
+  double gamma = 0.0, beta = 0.0;
+  SensorFault sensor_fault = SensorFault::kNone;  // while data is missing
+  std::vector<dds::Sample<diagnostic_msgs::msg::DiagnosticArray>> diags;
+  const std::string gateway_status = diagnostic_node(o.common.ros_namespace, "gateway");  // this robot's only
+  bool hw_fault = false;         // the gateway reports a hardware fault (ERROR)
+  std::string hw_fault_reason;   // the gait holds a pointer to it: only reassigned with core.sensor_fault()
+  GaitPhase last_phase = GaitPhase::kRelaxed;
+  std::uint32_t last_command_id = 0;
+  bool last_accepted = false;
+  std::string last_reason;
+  std::uint64_t ticks = 0, invalid_states = 0, seq = 0, repeated_states = 0;
+  std::uint64_t js_missed_in_run = 0, imu_missed_in_run = 0, cmd_offered_missed_in_run = 0;
+  bool window_open = false;  // --stats-after: counters at its start
+  std::uint64_t window_js = 0, window_imu = 0, window_cmd_offered = 0, window_ticks = 0;
+  std::uint64_t stability_published = 0;
+  std::uint64_t commands_received = 0, commands_accepted = 0;
+  // WALK lease (GaitCommand.lease_duration) on the robot's clock: the sum of the joint states'
+  // stamp steps, so a lockstep simulation counts simulated seconds.
+  double robot_time = 0.0;
+  double lease_end = -1.0;  // robot_time at which the walk stops; < 0: no walk lease running
+  std::uint64_t leases_expired = 0;
+  std::map<std::string, std::uint64_t> rejected_by_kind;  // by Refusal: a bounded set whatever the commands carry
+  dds::RateLimitedLog invalid_log, rejected_log;
+};
+
+void ControlService::Impl::publish_gait_state() {
+  verdict_pending = false;
+  gait.header().stamp(dds::ros_now());
+  gait.phase(static_cast<std::uint8_t>(core.gait().phase()));
+  gait.cycle_count(core.gait().cycles());
+  gait.controller(static_cast<std::uint8_t>(core.posture().mode()));
+  gait.last_command_id(last_command_id);
+  gait.last_command_accepted(last_accepted);
+  gait.reason(last_reason);
+  const char* fault = hw_fault ? hw_fault_reason.c_str() : sensor_fault != SensorFault::kNone ? to_string(sensor_fault) : core.gait().fault_reason();
+  gait.fault(fault != nullptr);
+  gait.fault_reason(fault != nullptr ? fault : "");
+  gait_writer.write(gait);
+  last_phase = core.gait().phase();
+}
+
+// Verdicts go out at once, but at most one GaitState per loop period carrying the latest: a storm
+// of commands costs the loop one publication per period, not one per command (all are counted).
+void ControlService::Impl::handle_gait_commands(double now) {
+  gait_commands.clear();
+  if (gait_reader.take_all(gait_commands) == 0) {
+    if (verdict_pending && now - last_verdict >= period) {
+      last_verdict = now;
+      publish_gait_state();
+    }
+    return;
+  }
+  for (const auto& c : gait_commands) {
+    GaitRequest req;
+    Refusal kind = Refusal::kNone;
+    std::string why = decode_gait_command(c.data, req, &kind);
+    if (why.empty()) {
+      kind = admission(req.type, hw_fault, sensor_fault);
+      if (kind == Refusal::kHardwareFault) why = "hardware fault: " + hw_fault_reason;
+      if (kind == Refusal::kSensorMissing) why = std::string("sensor data missing: ") + to_string(sensor_fault);
+    }
+    if (why.empty()) {
+      const ControllerMode previous = core.posture().mode();
+      core.set_controller(req.controller);
+      const CommandResult r = core.command(req.type, req.params);
+      if (!r.accepted) {
+        core.set_controller(previous);
+        why = r.why();
+        kind = r.refusal;
+      } else {  // a WALK starts or renews its lease; anything else ends it
+        lease_end = req.type == GaitCommandType::kWalk ? robot_time + req.lease : -1.0;
+      }
+    }
+    last_command_id = c.data.command_id();
+    last_accepted = why.empty();
+    last_reason = why;
+    ++commands_received;
+    if (last_accepted) {
+      ++commands_accepted;
+      spdlog::info("control: command {} ({}) accepted", last_command_id, to_string(req.type));
+    } else {
+      ++rejected_by_kind[to_string(kind)];
+      rejected_log.warn("control: command " + std::to_string(last_command_id) + " rejected: " + why);  // a storm must not flood the log
+    }
+  }
+  verdict_pending = true;
+  if (now - last_verdict >= period) {
+    last_verdict = now;
+    publish_gait_state();
+  }
+}
+
+void ControlService::Impl::handle_joint_state(double now) {
+  eprosima::fastdds::dds::SampleInfo info;
+  if (imu_reader.take_latest(imu)) {
+    imu_sample_ns = dds::to_nanoseconds(imu.header().stamp()).count();
+    if (decode_imu(imu, gamma, beta).empty()) {
+      sensors.imu(now, 1e-9 * static_cast<double>(imu_sample_ns));
+    }
+    imu_missed_in_run = imu_reader.status().deadline_missed;
+  }
+  if (js_reader.take_latest(js, &info)) {
+    js_pending = true;
+    js_seq = dds::sequence_number(info);
+  }
+  if (!js_pending) return;
+  // Lockstep: a tick pairs the joints with the attitude of the same period, whichever topic's
+  // sample arrived first; one lost is sent again by the gateway, which waits for the answer.
+  if (o.lockstep && imu_sample_ns != dds::to_nanoseconds(js.header().stamp()).count()) return;
+  js_pending = false;
+  const std::string why = decode_joint_state(js, model, q);
+  if (!why.empty()) {
+    ++invalid_states;
+    invalid_log.warn("control: joint state refused: " + why);
+    return;
+  }
+  const std::int64_t stamp_ns = dds::to_nanoseconds(js.header().stamp()).count();
+  if (!window_open && o.common.stats_after > 0.0 && now >= o.common.stats_after) {
+    window_open = true;
+    window_js = js_missed_in_run;
+    window_imu = imu_missed_in_run;
+    window_cmd_offered = cmd_offered_missed_in_run;
+    window_ticks = ticks;
+  }
+  sensors.joint_state(now, 1e-9 * static_cast<double>(stamp_ns));
+  js_missed_in_run = js_reader.status().deadline_missed;  // misses followed by data: not the shutdown tail
+  cmd_offered_missed_in_run = cmd_writer.status().deadline_missed;
+  if (stamp_ns == last_stamp_ns) {  // the same state again (a lockstep resend): the same answer, no second tick
+    cmd.header().stamp(dds::ros_now());
+    cmd.state_stamp(js.header().stamp());
+    cmd.state_seq(js_seq);
+    cmd.seq(++seq);
+    cmd_writer.write(cmd);
+    ++repeated_states;
+    return;
+  }
+  double dt = last_stamp_ns < 0 ? period : 1e-9 * static_cast<double>(stamp_ns - last_stamp_ns);
+  if (!(dt > 0.0) || dt > 10.0 * period) dt = period;  // clock jump or restart of the gateway
+  last_stamp_ns = stamp_ns;
+  if (sensors.stale_imu(now)) watch_sensors(now);
+  robot_time += dt;
+  if (lease_end >= 0.0 && robot_time >= lease_end) {  // an expired WALK: STOP at the next safe phase
+    lease_end = -1.0;
+    ++leases_expired;
+    core.command(GaitCommandType::kStop, core.gait().params());
+    spdlog::info("control: walk lease ran out: stopping at the next safe phase");
+  }
+  core.tick(q, gamma, beta, dt, goal, s, sensors.have_imu());  // no attitude yet: stance held
+  ++ticks;
+  cmd.header().stamp(dds::ros_now());
+  for (std::size_t k = 0; k < kJoints; ++k) cmd.position()[k] = goal[k];
+  cmd.state_stamp(js.header().stamp());
+  cmd.state_seq(js_seq);
+  cmd.seq(++seq);
+  cmd_writer.write(cmd);
+  fill_stability(s, js.header().stamp(), stability);
+  if (stability_writer.write(stability)) ++stability_published;
+  if (core.gait().phase() != last_phase) publish_gait_state();
+}
+
+// Missing sensor data holds the stance (SensorWatch says when); walking resumes on a new command.
+void ControlService::Impl::watch_sensors(double now) {
+  const SensorFault f = sensors.check(now);
+  if (f != SensorFault::kNone && sensor_fault == SensorFault::kNone) {
+    spdlog::warn("control: {}: holding the stance", to_string(f));
+    sensor_fault = f;
+    core.sensor_fault(to_string(f));
+    publish_gait_state();
+  } else if (f == SensorFault::kNone && sensor_fault != SensorFault::kNone) {
+    spdlog::info("control: sensor data back ({} cleared); walking resumes on a new command", to_string(sensor_fault));
+    sensor_fault = SensorFault::kNone;
+    publish_gait_state();
+  }
+}
+
+// Fault policy (docs/hardware.md): the gateway's own status at ERROR (a servo overheating or
+// overloaded) stops the gait in its fault hold, as missing sensor data does; stand and walk are
+// refused until the gateway reports no fault, and walking resumes only on a new command.
+void ControlService::Impl::watch_gateway() {
+  // /diagnostics is shared by every robot on the domain: every array is looked at (not only the
+  // newest, which may be another robot's), and only this robot's gateway status counts.
+  diags.clear();
+  if (diag_reader.take_all(diags) == 0) return;
+  for (const auto& sample : diags)
+    for (const auto& st : sample.data.status()) {
+      if (st.name() != gateway_status) continue;
+      const bool error = st.level() == static_cast<std::uint8_t>(hw::DiagLevel::kError);
+      if (error && (!hw_fault || hw_fault_reason != "gateway: " + st.message())) {
+        hw_fault_reason = "gateway: " + st.message();
+        hw_fault = true;
+        core.sensor_fault(hw_fault_reason.c_str());
+        spdlog::warn("control: {}: holding the stance", hw_fault_reason);
+        publish_gait_state();
+      } else if (!error && hw_fault) {
+        hw_fault = false;
+        spdlog::info("control: hardware fault cleared ({}); walking resumes on a new command", hw_fault_reason);
+        publish_gait_state();
+      }
+    }
+}
+
+void ControlService::Impl::on_imu() {
+  if (!o.lockstep) return;  // otherwise the joint state's tick takes the newest IMU sample
+  std::lock_guard<std::mutex> lock(mutex);
+  if (!ticking) return;
+  handle_joint_state(std::chrono::duration<double>(Clock::now() - t0).count());
+}
+
+void ControlService::Impl::on_joint_state() {
+  std::lock_guard<std::mutex> lock(mutex);
+  if (!ticking) return;
+  handle_joint_state(std::chrono::duration<double>(Clock::now() - t0).count());
+}
+
+int ControlService::Impl::run() {
+  // The other half of the loop: real-time priority where permitted, like the gateway.
+  if (!o.lockstep && RateLoop::try_realtime(49)) spdlog::info("control: running with SCHED_FIFO priority 49");
+  spdlog::info("control: controller {}, posture law {}, topics under /{}", to_string(core.posture().mode()),
+               to_string(core.posture().law()), o.common.ros_namespace);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    publish_gait_state();
+    ticking = true;
+  }
+  const auto wait = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(period));
+  while (!stopping.load()) {
+    if (waiter.wait(wait) == dds::WaitResult::kStopped) break;
+    std::lock_guard<std::mutex> lock(mutex);
+    const double now = std::chrono::duration<double>(Clock::now() - t0).count();
+    watch_gateway();
+    handle_gait_commands(now);
+    watch_sensors(now);
+    if (now - last_gait_state >= 1.0) {
+      publish_gait_state();
+      last_gait_state = now;
+    }
+    if (o.common.duration > 0.0 && now >= o.common.duration) break;
+  }
+  std::lock_guard<std::mutex> lock(mutex);
+  ticking = false;  // no tick after the last GaitState
+  publish_gait_state();
+  // Recorders get the last samples before the writers go (bounded: a dead reader does not hold us).
+  stability_writer.entity()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500'000'000));
+  std::uint64_t rejected = 0;
+  for (const auto& [kind, n] : rejected_by_kind) rejected += n;
+  // Deadline misses up to the last sample received: the misses after a peer's shutdown are not
+  // misses of the run. The totals include them.
+  nlohmann::json j = {{"ticks", ticks}, {"invalid_joint_states", invalid_states}, {"repeated_states", repeated_states}, {"ik_failures", core.ik_failures()},
+                            {"joint_state_deadline_missed", js_missed_in_run}, {"imu_deadline_missed", imu_missed_in_run},
+                            {"joint_state_deadline_missed_total", js_reader.status().deadline_missed},
+                            {"joint_state_samples_lost", js_reader.status().samples_lost}, {"cycles", core.gait().cycles()},
+                            {"command_deadline_offered_missed", cmd_offered_missed_in_run},
+                            {"command_deadline_offered_missed_total", cmd_writer.status().deadline_missed},
+                            {"stability_published", stability_published}, {"walk_leases_expired", leases_expired},
+                            {"gait_commands", {{"received", commands_received}, {"accepted", commands_accepted},
+                                               {"rejected", rejected}, {"rejected_by_kind", rejected_by_kind}}}};
+  if (window_open)
+    j["window"] = {{"from_s", o.common.stats_after}, {"ticks", ticks - window_ticks},
+                   {"joint_state_deadline_missed", js_missed_in_run - window_js}, {"imu_deadline_missed", imu_missed_in_run - window_imu},
+                   {"command_deadline_offered_missed", cmd_offered_missed_in_run - window_cmd_offered}};
+  write_summary(o.common, j.dump());
+  spdlog::info("control: {} ticks, {} invalid joint states, {} IK failures", ticks, invalid_states, core.ik_failures());
+  return kExitOk;
+}
+
+ControlService::ControlService(ControlOptions options, const RobotModel& model, const GainSchedule* fuzzy)
+    : impl_(std::make_unique<Impl>(std::move(options), model, fuzzy)) {}
+ControlService::~ControlService() = default;
+int ControlService::run() { return impl_->run(); }
+void ControlService::stop() {
+  impl_->stopping.store(true);
+  impl_->waiter.stop();
+}
+
+}  // namespace hexapod::service

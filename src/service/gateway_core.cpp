@@ -1,0 +1,148 @@
+#include "hexapod/service/gateway_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "hexapod/core/kinematics.hpp"
+#include "hexapod/service/options.hpp"
+
+namespace hexapod::service {
+
+const char* to_string(CommandMode m) {
+  switch (m) {
+    case CommandMode::kWaiting: return "waiting";
+    case CommandMode::kActive: return "active";
+    case CommandMode::kHold: return "hold";
+    case CommandMode::kSafe: return "safe";
+  }
+  return "unknown";
+}
+
+const char* to_string(HoldReason r) {
+  switch (r) {
+    case HoldReason::kNone: return "none";
+    case HoldReason::kNoCommandYet: return "no joint command yet";
+    case HoldReason::kCommandsSilent: return "joint commands silent";
+    case HoldReason::kSafeState: return "safe state";
+    case HoldReason::kHardwareFault: return "hardware fault";
+    case HoldReason::kWriteFailed: return "goal write failed";
+    case HoldReason::kSecondWriter: return "second joint-command writer";
+    case HoldReason::kGaitRelaxed: return "gait relaxed";
+    case HoldReason::kNewControl: return "new control service relaxed: holding until it stands";
+  }
+  return "unknown";
+}
+
+GatewayCore::GatewayCore(const RobotModel& model, hw::HardwareInterface& hw, GatewayPolicy policy)
+    : model_(model), hw_(hw), p_(policy), safety_(model, policy.speed_fraction) {
+  standing_pose(model_, stand_);
+}
+
+hw::HwResult GatewayCore::start(hw::RobotState& state) {
+  const hw::HwResult r = hw_.read(0.0, state);
+  safety_.reset(state.position);
+  goal_ = safety_.last();
+  targets_.position = goal_;
+  unknown_joints_ = static_cast<std::size_t>(
+      std::count_if(state.position.begin(), state.position.end(), [](double q) { return !std::isfinite(q); }));
+  if (unknown_joints_ > 0) p_.hold_at_start = false;  // no known place to hold
+  return r;
+}
+
+void GatewayCore::command(const JointVector& goal, double now) {
+  goal_ = goal;
+  last_command_ = now;
+}
+
+void GatewayCore::gait(bool active, bool new_writer, bool relax_commanded) {
+  if (active) {
+    gait_active_ = true;
+    new_control_hold_ = false;
+    return;
+  }
+  // A restarted control: its RELAX is where it starts, not a request. Hold where the joints are
+  // until it stands, or until a command it accepted leaves it relaxed (RELAX, STOP).
+  if (new_writer && gait_active_ && targets_.torque_enable) new_control_hold_ = true;
+  if (new_control_hold_ && !relax_commanded) return;
+  new_control_hold_ = false;
+  gait_active_ = false;
+}
+
+void GatewayCore::second_writer(bool conflicted) { conflicted_ = conflicted; }
+
+void GatewayCore::choose_targets(double now) {
+  const double s = silence(now);
+  if (last_command_ < 0.0) mode_ = CommandMode::kWaiting;  // no motion before the first command
+  else if (s <= kMissedPeriods * p_.period) mode_ = CommandMode::kActive;
+  else if (s > p_.safe_timeout) mode_ = CommandMode::kSafe;
+  else mode_ = CommandMode::kHold;
+  targets_.torque_enable = true;
+  switch (mode_) {
+    case CommandMode::kActive: targets_.position = goal_; reason_ = HoldReason::kNone; break;
+    case CommandMode::kWaiting:  // the measured position (the safety filter started from it)
+      targets_.position = safety_.last();
+      targets_.torque_enable = p_.hold_at_start;
+      reason_ = HoldReason::kNoCommandYet;
+      break;
+    case CommandMode::kHold: targets_.position = safety_.last(); reason_ = HoldReason::kCommandsSilent; break;
+    case CommandMode::kSafe: {
+      targets_.position = stand_;
+      double err = 0.0;
+      for (std::size_t k = 0; k < kJoints; ++k) err = std::max(err, std::abs(safety_.last()[k] - stand_[k]));
+      targets_.torque_enable = !(p_.safe_relax && err < 1e-3);
+      reason_ = HoldReason::kSafeState;
+      break;
+    }
+  }
+  if (faulted()) {  // fault policy: hold, whatever is commanded (relaxing would drop the chest)
+    targets_.position = safety_.last();
+    reason_ = fault_;
+  }
+  if (conflicted_) {  // two controllers: hold, follow neither
+    targets_.position = safety_.last();
+    reason_ = HoldReason::kSecondWriter;
+  }
+  if (new_control_hold_) {
+    targets_.position = safety_.last();
+    reason_ = HoldReason::kNewControl;
+  }
+  if (p_.follow_gait && !gait_active_) {  // RELAX: torque off, the goal tracks the joints
+    targets_.position = safety_.last();
+    targets_.torque_enable = false;
+    if (mode_ != CommandMode::kWaiting) reason_ = HoldReason::kGaitRelaxed;
+  }
+  relaxed_ = !targets_.torque_enable && (mode_ == CommandMode::kWaiting || (p_.follow_gait && !gait_active_));
+}
+
+GatewayCore::Cycle GatewayCore::cycle(double now, double backend_time, hw::RobotState& state) {
+  Cycle c;
+  const CommandMode before = mode_;
+  choose_targets(now);
+  c.mode_changed = mode_ != before;
+  safety_.apply(targets_, p_.period);
+  c.write = hw_.write(targets_);
+  c.read = hw_.read(backend_time, state);
+  if (relaxed_) safety_.reset(state.position);  // torque off: the next goal starts from where the joints are
+  // A goal write that did not go out (timed out, refused) is a fault as much as a servo's error
+  // bits; a closed backend is the shell's to handle (it exits).
+  const bool write_failed = c.write != hw::HwResult::kOk && c.write != hw::HwResult::kClosed;
+  const HoldReason f = c.read == hw::HwResult::kFault ? HoldReason::kHardwareFault
+                       : write_failed                 ? HoldReason::kWriteFailed
+                                                      : HoldReason::kNone;
+  c.fault_changed = (f == HoldReason::kNone) != (fault_ == HoldReason::kNone);
+  fault_ = f;
+  return c;
+}
+
+bool GatewayCore::step_to_stand(double backend_time, hw::RobotState& state) {
+  targets_.position = stand_;
+  targets_.torque_enable = true;
+  safety_.apply(targets_, p_.period);
+  hw_.write(targets_);
+  hw_.read(backend_time, state);
+  double err = 0.0;
+  for (std::size_t j = 0; j < kJoints; ++j) err = std::max(err, std::abs(safety_.last()[j] - stand_[j]));
+  return err < 1e-3;
+}
+
+}  // namespace hexapod::service
