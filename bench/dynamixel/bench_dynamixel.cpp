@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "../../tests/dynamixel/child_process.hpp"
+#include "process.hpp"
 #include "hexapod/dynamixel/backend.hpp"
 #include "hexapod/protocol/packet_parser.hpp"
 #include "hexapod/protocol/wit.hpp"
@@ -14,8 +14,8 @@
 namespace dx = hexapod::dynamixel;
 
 static void BM_BusCycleAgainstEmulator(benchmark::State& state) {
-  hexapod::test::ChildProcess emu({HEXAPOD_SERVO_EMULATOR, "--return-delay", "0"});
-  const std::string port = emu.read_line(3000);
+  hexapod::test::PipedChild emu({HEXAPOD_SERVO_EMULATOR, "--return-delay", "0"});
+  const std::string port = emu.read_line(std::chrono::milliseconds(3000));
   const auto model = hexapod::load_robot_model(HEXAPOD_CONFIG_DIR "/robot.yaml");
   dx::DynamixelOptions o;
   o.servo_port = port;

@@ -6,15 +6,13 @@
 #include "hexapod/core/kinematics.hpp"
 #include "hexapod/sim/sim_backend.hpp"
 #include "open_loop_tripod.hpp"
+#include "robot.hpp"
 
 namespace {
 
 using namespace hexapod;  // NOLINT: a benchmark's own translation unit
 
-const RobotModel& robot() {
-  static const RobotModel model = load_robot_model(HEXAPOD_BENCH_ROBOT);
-  return model;
-}
+using hexapod::test::robot;
 
 void run(benchmark::State& state, bool walk, double slope_deg, int noslip = sim::SimOptions{}.noslip_iterations) {
   sim::SimOptions o;

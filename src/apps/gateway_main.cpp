@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "hexapod/core/units.hpp"
 #include "hexapod/dds/domain.hpp"
 #include "hexapod/dds/signal_watcher.hpp"
 #include "hexapod/service/rate_loop.hpp"
@@ -89,7 +90,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<hexapod::hw::HardwareInterface> hw;
     hexapod::sim::SimBackend* sim = nullptr;
     if (b.backend == "loopback") {
-      hw = hexapod::hw::make_loopback_backend(model, {b.roll_deg * M_PI / 180.0, b.pitch_deg * M_PI / 180.0});
+      hw = hexapod::hw::make_loopback_backend(model, {hexapod::deg_to_rad(b.roll_deg), hexapod::deg_to_rad(b.pitch_deg)});
     } else if (b.backend == "sim") {
       b.sim.control_period = 1e-3 * o.common.period_ms;
       b.sim.mode = o.lockstep ? hexapod::sim::StepMode::kLockstep : hexapod::sim::StepMode::kRealtime;

@@ -8,10 +8,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "hexapod/core/units.hpp"
+
 namespace hexapod {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = kDegToRad;
 constexpr const char* kJointTypes[kJointsPerLeg] = {"coxa", "femur", "tibia"};
 
 // Reads a required scalar; every failure names the file and the field path.
@@ -234,7 +236,7 @@ void validate(const RobotModel& m) {
       if (!(j.mass > 0.0)) fail(j.name + ".mass", "must be positive");
       if (!(j.bias >= 0.0)) fail(j.name + ".bias", "must not be negative");
       if (!(j.lower < j.upper)) fail(j.name + " limits", "lower must be below upper");
-      if (j.lower < -150.0 * M_PI / 180.0 - 1e-9 || j.upper > 150.0 * M_PI / 180.0 + 1e-9)
+      if (j.lower < -150.0 * kDeg - 1e-9 || j.upper > 150.0 * kDeg + 1e-9)
         fail(j.name + " limits", "outside the servo's 300 deg range (+-150 deg)");
       if (!(j.max_torque > 0.0) || !(j.max_velocity > 0.0)) fail(j.name, "servo torque and speed must be positive");
       if (j.direction != 1 && j.direction != -1) fail(j.name + ".direction", "must be 1 or -1");

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "hexapod/core/units.hpp"
+
 namespace hexapod {
 
 const char* to_string(ControllerMode m) {
@@ -80,8 +82,8 @@ void PostureController::update(const Eigen::Vector2d& e, double dt, bool active)
   delta_theta_.y() = gains_.K_p_y * e_mm.y() + gains_.K_d_y * de_mm.y();
   if (!delta_theta_.allFinite()) delta_theta_.setZero();
   const double lim = options_.max_compensation;
-  const Eigen::Vector2d next = options_.law == PostureLaw::kPositional ? Eigen::Vector2d(delta_theta_ * (M_PI / 180.0))
-                                                                       : Eigen::Vector2d(theta_c_ + delta_theta_ * (M_PI / 180.0) * dt);
+  const Eigen::Vector2d next = options_.law == PostureLaw::kPositional ? Eigen::Vector2d(delta_theta_ * kDegToRad)
+                                                                       : Eigen::Vector2d(theta_c_ + delta_theta_ * kDegToRad * dt);
   theta_c_ = next.cwiseMax(-lim).cwiseMin(lim);
 }
 

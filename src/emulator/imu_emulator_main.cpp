@@ -15,12 +15,13 @@
 #include <sstream>
 #include <vector>
 
+#include "hexapod/core/units.hpp"
 #include "hexapod/protocol/wit.hpp"
 #include "pty.hpp"
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = hexapod::kDegToRad;
 
 std::int16_t counts(double value, double scale) {
   const double c = std::round(value / scale);

@@ -37,8 +37,8 @@ using namespace hexapod::experiment;
 
 namespace {
 
-// Exit codes, as the services use them (include/hexapod/service/options.hpp), plus 130 for Ctrl-C.
-enum ExitCode : int { kOk = 0, kRunFailed = 1, kConfig = 2, kTimeout = 4, kUsage = 64, kInterrupted = 130 };
+// Exit codes: the services' (hexapod/service/options.hpp).
+using namespace hexapod::service::exit_codes;
 
 std::string self_dir() {
   std::error_code ec;
@@ -156,50 +156,50 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kOk : kUsage;
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
   if (engine == "auto") engine = (seeds > 1 || max_slope || !gain_sweep.empty()) ? "inproc" : "dds";
   if (engine == "inproc" || max_slope || seeds > 1 || !gain_sweep.empty()) {
     if (engine == "dds") {  // a study is hundreds of runs: processes and discovery would dominate
       std::fprintf(stderr, "hexapod_experiment: --seeds > 1, --max-slope and --gain-sweep run in-process (--engine inproc)\n");
-      return kUsage;
+      return kExitUsage;
     }
   } else {
     for (const auto& k : controllers)
       if (k != "none" && k != "linear-small" && k != "linear-large" && k != "fuzzy") {
         std::fprintf(stderr, "hexapod_experiment: --engine dds takes none, linear-small, linear-large, fuzzy (not %s)\n", k.c_str());
-        return kUsage;
+        return kExitUsage;
       }
   }
   if (slopes.empty() || controllers.empty()) {
     std::fprintf(stderr, "hexapod_experiment: --slopes and --controllers need at least one value each\n");
-    return kUsage;
+    return kExitUsage;
   }
   if (c.bin_dir.empty()) c.bin_dir = self_dir();
   for (const char* exe : {"hexapod_gateway", "hexapod_control"}) {
     const std::string p = c.bin_dir + "/" + exe;
     if (::access(p.c_str(), X_OK) != 0) {
       std::fprintf(stderr, "hexapod_experiment: %s not found or not executable (use --bin-dir)\n", p.c_str());
-      return kConfig;
+      return kExitConfig;
     }
   }
   if (!no_plots && (::access(plot_script.c_str(), R_OK) != 0 || ::access(python.c_str(), X_OK) != 0)) {
     std::fprintf(stderr, "hexapod_experiment: cannot run %s with %s (use --plot-script / --python, or --no-plots)\n",
                  plot_script.c_str(), python.c_str());
-    return kConfig;
+    return kExitConfig;
   }
   hexapod::RobotModel model;
   try {
     model = hexapod::load_robot_model(c.robot_file);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hexapod_experiment: %s\n", e.what());
-    return kConfig;
+    return kExitConfig;
   }
   std::error_code ec;
   fs::create_directories(c.out_dir, ec);
   if (ec || !fs::is_directory(c.out_dir)) {
     std::fprintf(stderr, "hexapod_experiment: cannot create output directory %s: %s\n", c.out_dir.c_str(), ec.message().c_str());
-    return kConfig;
+    return kExitConfig;
   }
   c.out_dir = fs::absolute(c.out_dir).string();
   spdlog::set_level(spdlog::level::err);  // the recorder's deadline notes would break the bar
@@ -214,7 +214,7 @@ int main(int argc, char** argv) {
   if (engine == "dds" && (stance_height > 0.0 || !compensation.empty())) {
     std::fprintf(stderr, "hexapod_experiment: --stance-height and --compensation are in-process options "
                          "(with --engine dds, edit the robot description given with --robot)\n");
-    return kUsage;
+    return kExitUsage;
   }
   if (engine == "inproc") {
     if (stance_height > 0.0) model.gait.stance_height = stance_height;
@@ -224,7 +224,7 @@ int main(int argc, char** argv) {
       hexapod::validate(model);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "hexapod_experiment: %s\n", e.what());
-      return kConfig;
+      return kExitConfig;
     }
     hexapod::PostureOptions base;
     base.law_override = true;
@@ -235,7 +235,7 @@ int main(int argc, char** argv) {
       hexapod::experiment::ControllerSpec spec;
       if (const std::string why = hexapod::experiment::parse_controller_spec(k, base, spec); !why.empty()) {
         std::fprintf(stderr, "hexapod_experiment: %s\n", why.c_str());
-        return kUsage;
+        return kExitUsage;
       }
       specs.push_back(spec);
     }
@@ -256,7 +256,7 @@ int main(int argc, char** argv) {
       study.servo_control = hexapod::service::servo_control(c.robot_file, servo_flags);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "hexapod_experiment: %s\n", e.what());
-      return kConfig;
+      return kExitConfig;
     }
     study.seeds.clear();
     for (int k = 1; k <= seeds; ++k) study.seeds.push_back(static_cast<std::uint64_t>(k));
@@ -265,7 +265,7 @@ int main(int argc, char** argv) {
       fuzzy = hexapod::service::load_fuzzy_schedule(fuzzy_file.empty() ? hexapod::data_path("config/fuzzy_pd.fll") : fuzzy_file);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "hexapod_experiment: %s\n", e.what());
-      return kConfig;
+      return kExitConfig;
     }
     std::atomic<bool> cancel{false};
     hexapod::dds::SignalWatcher signals([&](int) { cancel = true; });
@@ -326,18 +326,18 @@ int main(int argc, char** argv) {
     for (const auto& r : runs) failed += r.error.empty() ? 0 : 1;
     std::fprintf(stderr, "%zu runs (%zu failed) in %.1f s wall; %s/%s\n", runs.size(), failed, wall, c.out_dir.c_str(),
                  max_slope ? "max_slope.csv" : "summary_ci.csv");
-    if (cancel.load()) return kInterrupted;
+    if (cancel.load()) return kExitInterrupted;
     if (!no_plots) {
       hexapod::proc::ChildProcess plot({python, plot_script, c.out_dir}, {}, c.out_dir + "/plot.log");
       const auto prc = plot.wait(std::chrono::minutes(5));
       if (!prc || *prc != 0) {
         std::fprintf(stderr, "hexapod_experiment: %s failed (log %s):\n%s", plot_script.c_str(), plot.log_path().c_str(),
                      plot.log_tail(12).c_str());
-        return kRunFailed;
+        return kExitFailure;
       }
       std::fprintf(stderr, "report: %s/report.md\n", c.out_dir.c_str());
     }
-    return failed > 0 ? kRunFailed : kOk;
+    return failed > 0 ? kExitFailure : kExitOk;
   }
 
   std::vector<RunSpec> specs;
@@ -387,7 +387,7 @@ int main(int argc, char** argv) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // summary.csv and the run metadata the report script reads.
-  int rc = kOk;
+  int rc = kExitOk;
   double sim_total = 0.0;
   {
     std::ofstream sum(c.out_dir + "/summary.csv");
@@ -430,11 +430,11 @@ int main(int argc, char** argv) {
         j["error"] = r.error;
       }
       meta["runs"].push_back(j);
-      if (r.status == RunStatus::kCancelled) rc = std::max<int>(rc, kInterrupted);
-      else if (r.status == RunStatus::kTimedOut && rc != kInterrupted) rc = kTimeout;
-      else if (r.status == RunStatus::kFailed && rc == kOk) rc = kRunFailed;
+      if (r.status == RunStatus::kCancelled) rc = std::max<int>(rc, kExitInterrupted);
+      else if (r.status == RunStatus::kTimedOut && rc != kExitInterrupted) rc = kExitTimeout;
+      else if (r.status == RunStatus::kFailed && rc == kExitOk) rc = kExitFailure;
     }
-    if (cancel.load()) rc = kInterrupted;
+    if (cancel.load()) rc = kExitInterrupted;
     std::vector<hexapod::experiment::RunRecord> records;
     for (std::size_t k = 0; k < specs.size(); ++k)
       if (results[k].status == RunStatus::kOk) {
@@ -454,7 +454,7 @@ int main(int argc, char** argv) {
     std::ofstream(c.out_dir + "/experiment.json") << meta.dump(2) << '\n';
     if (!sum) {
       std::fprintf(stderr, "hexapod_experiment: cannot write %s/summary.csv\n", c.out_dir.c_str());
-      return kRunFailed;
+      return kExitFailure;
     }
   }
   std::fprintf(stderr, "%zu runs, %.1f s simulated in %.1f s wall (%.1fx real time); summary: %s/summary.csv\n",
@@ -468,12 +468,12 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "hexapod_experiment: %s failed (log %s):\n%s", plot_script.c_str(), plot.log_path().c_str(),
                      plot.log_tail(12).c_str());
         if (!prc) plot.terminate(std::chrono::milliseconds(1000));
-        return rc == kOk ? kRunFailed : rc;
+        return rc == kExitOk ? kExitFailure : rc;
       }
       std::fprintf(stderr, "report: %s/report.md\n", c.out_dir.c_str());
     } catch (const std::exception& e) {
       std::fprintf(stderr, "hexapod_experiment: %s\n", e.what());
-      return rc == kOk ? kRunFailed : rc;
+      return rc == kExitOk ? kExitFailure : rc;
     }
   }
   return rc;

@@ -5,13 +5,13 @@
 #include <random>
 
 #include "hexapod/core/control_core.hpp"
+#include "hexapod/core/units.hpp"
 #include "hexapod/hw/safety.hpp"
 #include "hexapod/sim/sim_backend.hpp"
 
 namespace hexapod::experiment {
 namespace {
 
-constexpr double kRad2Deg = 180.0 / M_PI;
 
 Row make_row(const Stability& s, const hw::RobotState& st, const sim::SimTelemetry& t, std::uint32_t cycle, double period,
              std::int64_t k) {
@@ -26,15 +26,15 @@ Row make_row(const Stability& s, const hw::RobotState& st, const sim::SimTelemet
   r.ideal_y = s.ideal_cog.y();
   r.e_x = s.e.x();
   r.e_y = s.e.y();
-  r.theta_c_x_deg = s.theta_c.x() * kRad2Deg;
-  r.theta_c_y_deg = s.theta_c.y() * kRad2Deg;
+  r.theta_c_x_deg = s.theta_c.x() * kRadToDeg;
+  r.theta_c_y_deg = s.theta_c.y() * kRadToDeg;
   r.phase = static_cast<std::uint8_t>(s.phase);
   r.supporting_set = static_cast<std::uint8_t>(s.support);
   r.controller = static_cast<std::uint8_t>(s.controller);
   r.cycle = cycle;
   r.has_imu = st.imu.valid;
-  r.imu_x_deg = st.imu.gamma * kRad2Deg;
-  r.imu_y_deg = st.imu.beta * kRad2Deg;
+  r.imu_x_deg = st.imu.gamma * kRadToDeg;
+  r.imu_y_deg = st.imu.beta * kRadToDeg;
   r.has_truth = true;
   r.sim_time = t.sim_time;
   r.tilt_deg = t.tilt_deg;

@@ -4,6 +4,7 @@
 #include <random>
 #include <thread>
 
+#include "hexapod/core/units.hpp"
 #include "hexapod/dds/ros_time.hpp"
 #include "hexapod/service/monitor.hpp"
 
@@ -11,7 +12,6 @@ namespace hexapod::experiment {
 namespace {
 namespace topics = dds::topics;
 namespace profiles = dds::profiles;
-constexpr double kRadToDeg = 180.0 / M_PI;
 
 std::int64_t stamp_ns(const std_msgs::msg::Header& h) { return dds::to_nanoseconds(h.stamp()).count(); }
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 
+#include "hexapod/core/units.hpp"
 #include "hexapod/service/monitor.hpp"
 
 namespace hexapod::service {
@@ -21,8 +22,8 @@ void imu_roll_pitch_deg(const sensor_msgs::msg::Imu& imu, double& roll, double& 
   const Eigen::Quaterniond q(imu.orientation().w(), imu.orientation().x(), imu.orientation().y(), imu.orientation().z());
   if (!q.coeffs().allFinite() || q.norm() < 0.5) return;
   const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
-  roll = std::atan2(R(2, 1), R(2, 2)) * 180.0 / M_PI;
-  pitch = -std::asin(std::clamp(R(2, 0), -1.0, 1.0)) * 180.0 / M_PI;
+  roll = rad_to_deg(std::atan2(R(2, 1), R(2, 2)));
+  pitch = -rad_to_deg(std::asin(std::clamp(R(2, 0), -1.0, 1.0)));
 }
 
 void MonitorState::update_rates(double now_s) {
@@ -117,7 +118,7 @@ std::string MonitorState::render() const {
                   1e3 * s.cog_projection().x(), 1e3 * s.cog_projection().y(), 1e3 * s.ideal_cog().x(), 1e3 * s.ideal_cog().y(),
                   1e3 * s.e_x(), 1e3 * s.e_y());
     out += line;
-    std::snprintf(line, sizeof line, "posture   delta-theta (%+.2f, %+.2f) deg\n", s.delta_theta_x() * 180 / M_PI, s.delta_theta_y() * 180 / M_PI);
+    std::snprintf(line, sizeof line, "posture   delta-theta (%+.2f, %+.2f) deg\n", rad_to_deg(s.delta_theta_x()), rad_to_deg(s.delta_theta_y()));
     out += line;
   }
   if (have_imu) {

@@ -1,5 +1,4 @@
 #include "hexapod/service/options.hpp"
-#include "hexapod/core/paths.hpp"
 
 #include <unistd.h>
 
@@ -8,6 +7,8 @@
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+
+#include "hexapod/core/paths.hpp"
 
 namespace hexapod::service {
 

@@ -6,14 +6,14 @@
 #include <sstream>
 
 #include "hexapod/core/kinematics.hpp"
+#include "hexapod/core/units.hpp"
 #include "hexapod/servo/position_loop.hpp"
 #include "hexapod/sim/errors.hpp"
 
 namespace hexapod::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = kDegToRad;
 
 // Visual sizes only (collisions are the feet and the torso), chosen.
 constexpr double kBodyHalfThickness = 0.015;  // m

@@ -8,6 +8,7 @@
 
 #include "hexapod/core/kinematics.hpp"
 #include "hexapod/core/stability.hpp"
+#include "hexapod/core/units.hpp"
 #include "hexapod/sim/errors.hpp"
 #include "hexapod/sim/imu.hpp"
 #include "hexapod/sim/render.hpp"
@@ -20,8 +21,6 @@ using hw::HwResult;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRad2Deg = 180.0 / kPi;
 
 bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
 bool finite_non_negative(double x) { return std::isfinite(x) && x >= 0.0; }
@@ -84,7 +83,7 @@ struct SimBackend::Impl {
         imu(ImuNoise{o.imu_angle_noise, o.gyro_noise, o.accel_noise}, o.seed),
         dt(o.physics_step),
         steps_per_period(static_cast<long>(std::llround(o.control_period / o.physics_step))),
-        overturn_cos(std::cos(o.overturn_tilt_deg * kPi / 180.0)) {
+        overturn_cos(std::cos(deg_to_rad(o.overturn_tilt_deg))) {
     const WorldSpec w = o.world();
     normal = slope_normal(w);
     uphill = uphill_direction(w);
@@ -161,7 +160,7 @@ struct SimBackend::Impl {
     if (cause_now == OverturnCause::kNone) return;
     overturned = true;
     cause = cause_now;
-    overturn_tilt_deg = std::acos(std::clamp(c, -1.0, 1.0)) * kRad2Deg;
+    overturn_tilt_deg = std::acos(std::clamp(c, -1.0, 1.0)) * kRadToDeg;
     overturn_time = world.data()->time;
   }
 
@@ -294,7 +293,7 @@ void SimBackend::telemetry(SimTelemetry& out) const {
   out.sim_time = d->time;
   for (int i = 0; i < 3; ++i) out.body_position[i] = p[i];
   for (int i = 0; i < 4; ++i) out.body_orientation[i] = d->xquat[4 * b + i];
-  out.tilt_deg = std::acos(std::clamp(s.tilt_cos(), -1.0, 1.0)) * kRad2Deg;
+  out.tilt_deg = std::acos(std::clamp(s.tilt_cos(), -1.0, 1.0)) * kRadToDeg;
   out.distance_m = (p - s.start).dot(s.heading0);
   out.uphill_m = (p - s.start).dot(s.uphill);
   s.scan_contacts(out.foot_contact);

@@ -1,3 +1,5 @@
+# Pure tests, no processes or devices: ctest -L unit.
+set_property(DIRECTORY PROPERTY LABELS unit)
 find_package(orocos_kdl REQUIRED)
 add_executable(test_core
   test_model.cpp
@@ -9,4 +11,4 @@ add_executable(test_core
 )
 target_include_directories(test_core PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(test_core PRIVATE hexapod_core hexapod_fuzzy ${orocos_kdl_LIBRARIES} GTest::gtest_main hexapod_test_support hexapod_warnings)
-gtest_discover_tests(test_core DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(test_core DISCOVERY_TIMEOUT 30 PROPERTIES LABELS core)

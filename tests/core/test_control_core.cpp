@@ -6,14 +6,12 @@
 #include "alloc_counter.hpp"
 #include "hexapod/core/control_core.hpp"
 #include "hexapod/fuzzy/gain_scheduler.hpp"
+#include "robot.hpp"
 
 namespace hexapod {
 namespace {
 
-const RobotModel& robot() {
-  static const RobotModel m = load_robot_model(std::string(HEXAPOD_CONFIG_DIR) + "/robot.yaml");
-  return m;
-}
+using hexapod::test::robot;
 
 // Stand, then walk (4 cm steps, 1.6 s period), with the measured joints at the standing pose.
 bool start_walking(ControlCore& core, JointVector& q) {

@@ -5,14 +5,12 @@
 #include <gtest/gtest.h>
 
 #include "hexapod/core/gait.hpp"
+#include "robot.hpp"
 
 namespace hexapod {
 namespace {
 
-const RobotModel& robot() {
-  static const RobotModel m = load_robot_model(std::string(HEXAPOD_CONFIG_DIR) + "/robot.yaml");
-  return m;
-}
+using hexapod::test::robot;
 
 const GaitParams kWalk{0.04, 0.03, 1.6};
 

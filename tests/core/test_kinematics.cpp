@@ -6,14 +6,12 @@
 #include <kdl/chainfksolverpos_recursive.hpp>
 
 #include "hexapod/core/kinematics.hpp"
+#include "robot.hpp"
 
 namespace hexapod {
 namespace {
 
-const RobotModel& robot() {
-  static const RobotModel m = load_robot_model(std::string(HEXAPOD_CONFIG_DIR) + "/robot.yaml");
-  return m;
-}
+using hexapod::test::robot;
 
 LegAngles random_angles(const LegSpec& leg, std::mt19937& rng) {
   LegAngles q{};

@@ -5,14 +5,12 @@
 
 #include "hexapod/core/control_core.hpp"
 #include "hexapod/core/posture.hpp"
+#include "robot.hpp"
 
 namespace hexapod {
 namespace {
 
-const RobotModel& robot() {
-  static const RobotModel m = load_robot_model(std::string(HEXAPOD_CONFIG_DIR) + "/robot.yaml");
-  return m;
-}
+using hexapod::test::robot;
 
 TEST(Posture, LinearPdIntegratesEquations13And14) {
   PostureController c(ControllerMode::kLinearSmall, nullptr);

@@ -6,14 +6,12 @@
 
 #include "hexapod/core/control_core.hpp"
 #include "hexapod/core/stability.hpp"
+#include "robot.hpp"
 
 namespace hexapod {
 namespace {
 
-const RobotModel& robot() {
-  static const RobotModel m = load_robot_model(std::string(HEXAPOD_CONFIG_DIR) + "/robot.yaml");
-  return m;
-}
+using hexapod::test::robot;
 
 SupportPolygon hull(std::initializer_list<Vec2> pts) {
   std::array<Vec2, kLegs> p{};

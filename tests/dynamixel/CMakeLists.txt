@@ -1,3 +1,4 @@
+set_property(DIRECTORY PROPERTY LABELS dynamixel)
 add_executable(hexapod_dynamixel_tests
   test_protocol.cpp
   test_packet_parser.cpp
@@ -29,7 +30,7 @@ target_compile_definitions(test_dynamixel_system PRIVATE
   HEXAPOD_MAKE_CERTS="${PROJECT_SOURCE_DIR}/scripts/make-certs.sh")
 add_dependencies(test_dynamixel_system
   hexapod_servo_emulator hexapod_imu_emulator hexapod_gateway hexapod_control hexapod_cmd)
-gtest_discover_tests(test_dynamixel_system DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS "dynamixel;system")
+gtest_discover_tests(test_dynamixel_system DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120 LABELS system)
 
 # The libFuzzer targets (fuzz/, clang-14, ASan + UBSan) for a bounded time from the seed corpus,
 # built by scripts/run-fuzzers.sh in a directory of their own; a crash fails the test.

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "child_process.hpp"
+#include "process.hpp"
 #include "hexapod/dynamixel/backend.hpp"
 #include "hexapod/core/model.hpp"
 #include "servo_log.hpp"
@@ -30,16 +30,16 @@ class EmulatedRobot : public ::testing::Test {
     std::remove(log_path().c_str());
     std::vector<std::string> argv{HEXAPOD_SERVO_EMULATOR, "--log", log_path(), "--return-delay", "5", "--realtime", "60"};
     argv.insert(argv.end(), extra.begin(), extra.end());
-    servos_ = std::make_unique<ChildProcess>(argv);
-    const std::string path = servos_->read_line(3000);
+    servos_ = std::make_unique<hexapod::test::PipedChild>(argv);
+    const std::string path = servos_->read_line(std::chrono::milliseconds(3000));
     EXPECT_EQ(path.rfind("/dev/pts/", 0), 0u) << "servo emulator printed '" << path << "'";
     return path;
   }
   std::string start_imu(std::vector<std::string> extra = {}) {
     std::vector<std::string> argv{HEXAPOD_IMU_EMULATOR, "--realtime", "60"};
     argv.insert(argv.end(), extra.begin(), extra.end());
-    imu_ = std::make_unique<ChildProcess>(argv);
-    const std::string path = imu_->read_line(3000);
+    imu_ = std::make_unique<hexapod::test::PipedChild>(argv);
+    const std::string path = imu_->read_line(std::chrono::milliseconds(3000));
     EXPECT_EQ(path.rfind("/dev/pts/", 0), 0u) << "imu emulator printed '" << path << "'";
     return path;
   }
@@ -61,8 +61,8 @@ class EmulatedRobot : public ::testing::Test {
   }
 
   RobotModel model_;
-  std::unique_ptr<ChildProcess> servos_;
-  std::unique_ptr<ChildProcess> imu_;
+  std::unique_ptr<hexapod::test::PipedChild> servos_;
+  std::unique_ptr<hexapod::test::PipedChild> imu_;
 };
 
 }  // namespace hexapod::test

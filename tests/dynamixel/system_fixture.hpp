@@ -14,7 +14,7 @@
 
 #include <gtest/gtest.h>
 
-#include "child_process.hpp"
+#include "process.hpp"
 #include "hexapod/dds/context.hpp"
 #include "hexapod/core/model.hpp"
 #include "process.hpp"
@@ -51,13 +51,13 @@ class SystemFixture : public ::testing::Test {
     std::remove(servo_log().c_str());
     std::vector<std::string> s{HEXAPOD_SERVO_EMULATOR, "--log", servo_log(), "--return-delay", "5", "--realtime", "60"};
     s.insert(s.end(), servo_extra.begin(), servo_extra.end());
-    servos_ = std::make_unique<ChildProcess>(s);
-    servo_pty_ = servos_->read_line(5000);
+    servos_ = std::make_unique<hexapod::test::PipedChild>(s);
+    servo_pty_ = servos_->read_line(std::chrono::milliseconds(5000));
     ASSERT_EQ(servo_pty_.rfind("/dev/pts/", 0), 0u) << "servo emulator printed '" << servo_pty_ << "'";
     std::vector<std::string> i{HEXAPOD_IMU_EMULATOR, "--rate", "100", "--realtime", "60"};
     i.insert(i.end(), imu_extra.begin(), imu_extra.end());
-    imu_ = std::make_unique<ChildProcess>(i);
-    imu_pty_ = imu_->read_line(5000);
+    imu_ = std::make_unique<hexapod::test::PipedChild>(i);
+    imu_pty_ = imu_->read_line(std::chrono::milliseconds(5000));
     ASSERT_EQ(imu_pty_.rfind("/dev/pts/", 0), 0u) << "imu emulator printed '" << imu_pty_ << "'";
   }
   std::vector<std::string> common_args(const char* exe) const {
@@ -117,7 +117,7 @@ class SystemFixture : public ::testing::Test {
   RobotModel model_;
   std::unique_ptr<dds::Context> ctx_;
   std::string servo_pty_, imu_pty_;
-  std::unique_ptr<ChildProcess> servos_, imu_;
+  std::unique_ptr<hexapod::test::PipedChild> servos_, imu_;
   std::unique_ptr<dds::test::Child> gateway_, control_;
 };
 

@@ -6,12 +6,12 @@
 #include <fstream>
 #include <sstream>
 
-#include "child_process.hpp"
+#include "process.hpp"
 
-using hexapod::test::ChildProcess;
+using ChildProcess = hexapod::test::PipedChild;
 
 namespace {
-std::string first_line(ChildProcess& p) { return p.read_line(3000); }
+std::string first_line(ChildProcess& p) { return p.read_line(std::chrono::milliseconds(3000)); }
 }  // namespace
 
 TEST(Emulators, HelpDescribesTheOptions) {
@@ -19,7 +19,7 @@ TEST(Emulators, HelpDescribesTheOptions) {
     ChildProcess p({exe, "--help"});
     const std::string line = first_line(p);
     EXPECT_NE(line.find("Emulated"), std::string::npos) << exe << ": " << line;
-    EXPECT_EQ(p.wait(3000), 0) << exe;
+    EXPECT_EQ(p.wait(std::chrono::milliseconds(3000)).value_or(-1), 0) << exe;
   }
 }
 
@@ -32,7 +32,7 @@ TEST(Emulators, BadOptionsExitNonZero) {
         std::vector<std::string>{HEXAPOD_SERVO_EMULATOR, "--corrupt-rate", "2"},
         std::vector<std::string>{HEXAPOD_IMU_EMULATOR, "--rate", "-5"}}) {
     ChildProcess p(argv);
-    const int code = p.wait(3000);
+    const int code = p.wait(std::chrono::milliseconds(3000)).value_or(-1);
     EXPECT_GT(code, 0) << argv[1] << " " << argv[2];
     EXPECT_LT(code, 128) << argv[1] << " " << argv[2];
   }
@@ -45,7 +45,7 @@ TEST(Emulators, PrintPtyPathAndExitCleanlyOnSignals) {
       const std::string path = first_line(p);
       EXPECT_EQ(path.rfind("/dev/pts/", 0), 0u) << exe << " printed '" << path << "'";
       ::kill(p.pid(), sig);
-      EXPECT_EQ(p.wait(3000), 0) << exe << " after signal " << sig;
+      EXPECT_EQ(p.wait(std::chrono::milliseconds(3000)).value_or(-1), 0) << exe << " after signal " << sig;
     }
   }
 }
@@ -57,6 +57,6 @@ TEST(Emulators, LinkIsCreatedAndRemoved) {
   char target[256] = {};
   ASSERT_GT(::readlink(link.c_str(), target, sizeof target - 1), 0);
   EXPECT_EQ(path, target);
-  EXPECT_EQ(p.terminate(), 0);
+  EXPECT_EQ(p.terminate(std::chrono::seconds(3)), 0);
   EXPECT_NE(::access(link.c_str(), F_OK), 0);
 }

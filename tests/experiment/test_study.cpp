@@ -16,16 +16,14 @@
 #include "process.hpp"
 #include "hexapod/experiment/stats.hpp"
 #include "hexapod/experiment/study.hpp"
+#include "robot.hpp"
 
 namespace hexapod::experiment {
 namespace {
 
 namespace fs = std::filesystem;
 
-const RobotModel& robot() {
-  static const RobotModel m = load_robot_model(HEXAPOD_DEFAULT_ROBOT_FILE);
-  return m;
-}
+using hexapod::test::robot;
 
 TEST(Stats, MeanAndStudentIntervalOverSeeds) {
   const Estimate e = estimate({1.0, 2.0, 3.0, 4.0, 5.0, NAN});

@@ -3,14 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "hexapod/hw/safety.hpp"
+#include "robot.hpp"
 
 namespace hexapod::hw {
 namespace {
 
-const RobotModel& robot() {
-  static const RobotModel m = load_robot_model(std::string(HEXAPOD_CONFIG_DIR) + "/robot.yaml");
-  return m;
-}
+using hexapod::test::robot;
 
 TEST(Safety, NonFiniteGoalsNeverPass) {
   SafetyFilter f(robot());

@@ -1,3 +1,5 @@
+# Pure tests, no processes or devices: ctest -L unit.
+set_property(DIRECTORY PROPERTY LABELS unit)
 # IDL against ROS 2 (rosidl), and the generated types through their PubSubTypes.
 find_program(HEXAPOD_ROSIDL rosidl REQUIRED)
 # The Python that runs rosidl has rosidl_parser; a python3 earlier on PATH may not.
@@ -21,4 +23,4 @@ set_tests_properties(idl_check_rejects_missing_default PROPERTIES
 
 add_executable(test_msgs test_msgs.cpp)
 target_link_libraries(test_msgs PRIVATE hexapod_dds GTest::gtest_main hexapod_test_support hexapod_warnings)
-gtest_discover_tests(test_msgs)
+gtest_discover_tests(test_msgs PROPERTIES LABELS idl)

@@ -9,6 +9,7 @@
 #include "hexapod/core/kinematics.hpp"
 #include "hexapod/hw/loopback.hpp"
 #include "hexapod/service/gateway_core.hpp"
+#include "robot.hpp"
 
 namespace hexapod::service {
 namespace {
@@ -16,10 +17,7 @@ namespace {
 using hw::HwResult;
 constexpr double T = 0.02;
 
-const RobotModel& model() {
-  static const RobotModel m = load_robot_model(HEXAPOD_DEFAULT_ROBOT_FILE);
-  return m;
-}
+const RobotModel& model() { return hexapod::test::robot(); }
 
 class GatewayCoreTest : public ::testing::Test {
  protected:

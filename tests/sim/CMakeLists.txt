@@ -1,3 +1,5 @@
+# Pure tests, no processes or devices: ctest -L unit.
+set_property(DIRECTORY PROPERTY LABELS unit)
 find_package(PNG REQUIRED)  # the render test reads its PNG back
 
 add_executable(hexapod_sim_tests

@@ -9,13 +9,11 @@
 #include "hexapod/core/kinematics.hpp"
 #include "hexapod/core/model.hpp"
 #include "hexapod/sim/sim_backend.hpp"
+#include "robot.hpp"
 
 namespace hexapod::sim::test {
 
-inline const RobotModel& robot() {
-  static const RobotModel model = load_robot_model(HEXAPOD_DEFAULT_ROBOT_FILE);
-  return model;
-}
+using hexapod::test::robot;
 
 inline JointVector stand() {
   JointVector q{};

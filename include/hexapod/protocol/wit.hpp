@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "hexapod/core/units.hpp"
 #include "hexapod/hw/hardware.hpp"
 
 namespace hexapod::wit {
@@ -88,8 +89,8 @@ class ImuTracker {
 
 // Scales (exposed for tests and the emulator).
 inline constexpr double kAccelScale = 16.0 * kGravity / 32768.0;             // m/s^2 per count
-inline constexpr double kGyroScale = 2000.0 / 32768.0 * 3.14159265358979323846 / 180.0;  // rad/s
-inline constexpr double kAngleScale = 180.0 / 32768.0 * 3.14159265358979323846 / 180.0;  // rad
+inline constexpr double kGyroScale = 2000.0 / 32768.0 * kDegToRad;  // rad/s
+inline constexpr double kAngleScale = 180.0 / 32768.0 * kDegToRad;  // rad
 inline constexpr double kQuatScale = 1.0 / 32768.0;
 
 // Configuration commands (5 bytes each).

@@ -10,13 +10,20 @@
 
 namespace hexapod::service {
 
-// Exit codes (also in docs/usage.md): 0 done, 1 runtime failure or command rejected, 2 bad
-// configuration (robot, QoS or rule file), 3 hardware failure, 4 timed out waiting for a peer,
-// 64 bad command line.
-enum ExitCode : int {
-  kExitOk = 0, kExitFailure = 1, kExitConfig = 2, kExitHardware = 3, kExitTimeout = 4, kExitUsage = 64,
-  kExitInterrupted = 130,  // SIGINT/SIGTERM before the work was done (hexapod_cmd)
-};
+// Exit codes of every tool (also in docs/usage.md): 0 done, 1 runtime failure or command rejected,
+// 2 bad configuration (robot, QoS or rule file), 3 hardware failure, 4 timed out waiting for a
+// peer, 64 bad command line, 130 interrupted.
+// Plain ints in a namespace of their own: main() returns them.
+namespace exit_codes {
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitConfig = 2;
+inline constexpr int kExitHardware = 3;
+inline constexpr int kExitTimeout = 4;
+inline constexpr int kExitUsage = 64;
+inline constexpr int kExitInterrupted = 130;  // SIGINT/SIGTERM before the work was done
+}  // namespace exit_codes
+using namespace exit_codes;
 
 // The services' watchdogs: a stream counts as missing after 3.5 periods without a sample, once 3
 // samples in a row have not come. Two lost ones make a gap of 3 periods, which jitter stretches
