@@ -28,8 +28,18 @@ cleanup() {
 trap cleanup EXIT
 trap 'echo "demo: interrupted" >&2; exit 130' INT TERM
 
-echo "demo: building (scripts/build.sh)"
-"$root/scripts/build.sh" > "$root/build.log" 2>&1 || { tail -40 "$root/build.log"; echo "demo: build failed, see build.log" >&2; exit 1; }
+echo "demo: installing what is missing and building (scripts/build.sh; all output in build.log)"
+# Progress on the terminal: the set-up and build steps, and the compile every 10 percent.
+progress() {
+  awk '/^(setup|build):/ { print "demo: " $0; fflush(); next }
+       /^\[ *[0-9]+%\]/ { match($0, /[0-9]+%/); p = substr($0, RSTART, RLENGTH - 1) + 0
+                           if (p >= shown + 10) { shown = p - p % 10; print "demo: build " shown "%"; fflush() } }'
+}
+if ! "$root/scripts/build.sh" 2>&1 | tee "$root/build.log" | progress; then
+  tail -40 "$root/build.log"
+  echo "demo: build failed, see build.log" >&2
+  exit 1
+fi
 bin="$root/build/src/apps"
 
 rm -rf "$out"

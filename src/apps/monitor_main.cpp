@@ -58,7 +58,7 @@ class RawTerminal {
 
 void record_header(std::FILE* f) {
   std::fprintf(f, "stamp_s,margin_m,cog_x_m,cog_y_m,cog_z_m,proj_x_m,proj_y_m,ideal_x_m,ideal_y_m,e_x_m,e_y_m,"
-                  "delta_theta_x_rad,delta_theta_y_rad,phase,supporting_set,controller,statically_stable,seq\n");
+                  "theta_c_x_rad,theta_c_y_rad,phase,supporting_set,controller,statically_stable,seq\n");
 }
 
 // seq: the writer's sequence number of the sample, contiguous for one control service, so a gap
@@ -68,7 +68,7 @@ void record(std::FILE* f, const hexapod_msgs::msg::StabilityState& s, std::uint6
   std::fprintf(f, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%u,%u,%u,%d,%llu\n",
                1e-9 * static_cast<double>(dds::to_nanoseconds(s.header().stamp()).count()), s.stability_margin(),
                s.cog().x(), s.cog().y(), s.cog().z(), s.cog_projection().x(), s.cog_projection().y(), s.ideal_cog().x(),
-               s.ideal_cog().y(), s.e_x(), s.e_y(), s.delta_theta_x(), s.delta_theta_y(), s.phase(), s.supporting_set(),
+               s.ideal_cog().y(), s.e_x(), s.e_y(), s.theta_c_x(), s.theta_c_y(), s.phase(), s.supporting_set(),
                s.controller(), s.statically_stable() ? 1 : 0, static_cast<unsigned long long>(seq));
   // One write(2) per line (the line fits the stdio buffer): a killed monitor leaves every sample
   // up to the last complete line, and no torn line.

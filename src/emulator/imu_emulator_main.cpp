@@ -67,20 +67,8 @@ int main(int argc, char** argv) {
     std::cerr << "hexapod_imu_emulator: SCHED_FIFO " << realtime << " refused, running with normal scheduling\n";
 
   std::FILE* log = nullptr;
-  if (!log_path.empty()) {
-    log = std::fopen(log_path.c_str(), "a");
-    if (log == nullptr) {
-      std::cerr << "hexapod_imu_emulator: --log " << log_path << ": " << std::strerror(errno) << "\n";
-      return 2;
-    }
-  }
-  emulator::install_stop_handlers();
   emulator::Pty pty;
-  std::string error;
-  if (!emulator::open_pty(pty, link, error)) {
-    std::cerr << "hexapod_imu_emulator: " << error << "\n";
-    return 1;
-  }
+  if (const int rc = emulator::start_device("hexapod_imu_emulator", log_path, link, log, pty); rc != 0) return rc;
   std::cout << pty.path << std::endl;
 
   std::mt19937 rng(seed);

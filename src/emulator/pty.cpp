@@ -102,4 +102,22 @@ bool write_master(int fd, const unsigned char* data, std::size_t n, int timeout_
   return true;
 }
 
+int start_device(const char* program, const std::string& log_path, const std::string& link, std::FILE*& log, Pty& pty) {
+  log = nullptr;
+  if (!log_path.empty()) {
+    log = std::fopen(log_path.c_str(), "a");
+    if (log == nullptr) {
+      std::fprintf(stderr, "%s: --log %s: %s\n", program, log_path.c_str(), std::strerror(errno));
+      return 2;
+    }
+  }
+  install_stop_handlers();
+  std::string error;
+  if (!open_pty(pty, link, error)) {
+    std::fprintf(stderr, "%s: %s\n", program, error.c_str());
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace hexapod::emulator

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <csignal>
+#include <cstdio>
 #include <string>
 
 namespace hexapod::emulator {
@@ -27,6 +28,11 @@ void install_stop_handlers();
 // 48 ms without a wake-up measured at the gateway's start-up). Returns false (and the emulator
 // runs on as it is) where the scheduler refuses.
 bool try_realtime(int priority);
+
+// What both emulators do before serving: open --log (append; nullptr when empty), install the
+// stop handlers, open the pty. Returns 0, or the exit code after printing why: 2 for the log
+// file, 1 for the pty.
+int start_device(const char* program, const std::string& log_path, const std::string& link, std::FILE*& log, Pty& pty);
 
 // Monotonic seconds.
 double now_s();

@@ -121,19 +121,8 @@ int main(int argc, char** argv) {
   opt.initial_position = static_cast<std::uint16_t>(initial);
 
   std::FILE* log = nullptr;
-  if (!log_path.empty()) {
-    log = std::fopen(log_path.c_str(), "a");
-    if (log == nullptr) {
-      std::cerr << "hexapod_servo_emulator: --log " << log_path << ": " << std::strerror(errno) << "\n";
-      return 2;
-    }
-  }
-  emulator::install_stop_handlers();
   emulator::Pty pty;
-  if (!emulator::open_pty(pty, link, error)) {
-    std::cerr << "hexapod_servo_emulator: " << error << "\n";
-    return 1;
-  }
+  if (const int rc = emulator::start_device("hexapod_servo_emulator", log_path, link, log, pty); rc != 0) return rc;
   dynamixel::ServoBusEmulator bus(opt);
   const double t_start = emulator::now_s();
   if (log != nullptr) {

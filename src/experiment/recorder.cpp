@@ -73,8 +73,8 @@ void Recorder::on_stability() {
     r.ideal_y = m.ideal_cog().y();
     r.e_x = m.e_x();
     r.e_y = m.e_y();
-    r.theta_c_x_deg = m.delta_theta_x() * kRadToDeg;
-    r.theta_c_y_deg = m.delta_theta_y() * kRadToDeg;
+    r.theta_c_x_deg = m.theta_c_x() * kRadToDeg;
+    r.theta_c_y_deg = m.theta_c_y() * kRadToDeg;
     r.phase = m.phase();
     r.supporting_set = m.supporting_set();
     r.controller = m.controller();

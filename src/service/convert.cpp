@@ -102,8 +102,8 @@ void fill_stability(const Stability& s, const builtin_interfaces::msg::Time& sta
   msg.stability_margin(std::isfinite(s.margin) ? s.margin : -1.0);
   msg.e_x(s.e.x());
   msg.e_y(s.e.y());
-  msg.delta_theta_x(s.theta_c.x());
-  msg.delta_theta_y(s.theta_c.y());
+  msg.theta_c_x(s.theta_c.x());
+  msg.theta_c_y(s.theta_c.y());
   msg.phase(static_cast<std::uint8_t>(s.phase));
   msg.supporting_set(static_cast<std::uint8_t>(s.support));
   msg.controller(static_cast<std::uint8_t>(s.controller));

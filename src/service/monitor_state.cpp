@@ -70,7 +70,7 @@ nlohmann::json MonitorState::to_json() const {
     j["stability"] = {{"margin_m", s.stability_margin()}, {"min_margin_m", min_margin},
                       {"cog_projection_m", {s.cog_projection().x(), s.cog_projection().y()}},
                       {"ideal_cog_m", {s.ideal_cog().x(), s.ideal_cog().y()}}, {"e_m", {s.e_x(), s.e_y()}},
-                      {"delta_theta_rad", {s.delta_theta_x(), s.delta_theta_y()}},
+                      {"theta_c_rad", {s.theta_c_x(), s.theta_c_y()}},
                       {"statically_stable", s.statically_stable()}, {"supporting_set", s.supporting_set()}};
   }
   if (have_gait) {
@@ -118,7 +118,7 @@ std::string MonitorState::render() const {
                   1e3 * s.cog_projection().x(), 1e3 * s.cog_projection().y(), 1e3 * s.ideal_cog().x(), 1e3 * s.ideal_cog().y(),
                   1e3 * s.e_x(), 1e3 * s.e_y());
     out += line;
-    std::snprintf(line, sizeof line, "posture   delta-theta (%+.2f, %+.2f) deg\n", rad_to_deg(s.delta_theta_x()), rad_to_deg(s.delta_theta_y()));
+    std::snprintf(line, sizeof line, "posture   theta_c (%+.2f, %+.2f) deg\n", rad_to_deg(s.theta_c_x()), rad_to_deg(s.theta_c_y()));
     out += line;
   }
   if (have_imu) {

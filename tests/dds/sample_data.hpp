@@ -79,8 +79,8 @@ inline hexapod_msgs::msg::StabilityState make_sample<hexapod_msgs::msg::Stabilit
   m.stability_margin(0.04);
   m.e_x(0.001);
   m.e_y(-0.002);
-  m.delta_theta_x(0.01);
-  m.delta_theta_y(-0.01);
+  m.theta_c_x(0.01);
+  m.theta_c_y(-0.01);
   m.phase(hexapod_msgs::msg::GaitState_Constants::PHASE_STEP_3);
   m.supporting_set(hexapod_msgs::msg::StabilityState_Constants::SET_A);
   m.controller(hexapod_msgs::msg::GaitCommand_Constants::CONTROLLER_FUZZY_PD);

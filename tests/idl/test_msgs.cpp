@@ -155,8 +155,8 @@ TEST(Msgs, HexapodTypesRoundTrip) {
   s.stability_margin(0.045);
   s.e_x(-0.001);
   s.e_y(0.012);
-  s.delta_theta_x(0.002);
-  s.delta_theta_y(-0.003);
+  s.theta_c_x(0.002);
+  s.theta_c_y(-0.003);
   s.phase(hm::GaitState_Constants::PHASE_STEP_2);
   s.supporting_set(hm::StabilityState_Constants::SET_B);
   s.controller(hm::GaitCommand_Constants::CONTROLLER_FUZZY_PD);
