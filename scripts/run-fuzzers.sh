@@ -14,6 +14,10 @@ TARGETS=("$@")
 if [ ${#TARGETS[@]} -eq 0 ]; then TARGETS=(status_parser wit_parser); fi
 
 command -v "$CXX_BIN" >/dev/null || { echo "run-fuzzers: $CXX_BIN not found (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 2; }
+# A build directory configured from another source folder (fuzz/ was its own project once) is redone.
+if [ -f "$BUILD_DIR/CMakeCache.txt" ] && ! grep -qx "CMAKE_HOME_DIRECTORY:INTERNAL=$ROOT" "$BUILD_DIR/CMakeCache.txt"; then
+  rm -rf "$BUILD_DIR"
+fi
 cmake -S "$ROOT" -B "$BUILD_DIR" -DHEXAPOD_FUZZERS=ON -DCMAKE_CXX_COMPILER="$CXX_BIN" -DCMAKE_C_COMPILER="${CXX_BIN/++/}" \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build "$BUILD_DIR" -j2 --target $(printf "fuzz_%s " "${TARGETS[@]}")

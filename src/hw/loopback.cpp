@@ -1,5 +1,7 @@
 #include "hexapod/hw/loopback.hpp"
 
+#include <cmath>
+
 #include <Eigen/Geometry>
 
 #include "hexapod/core/kinematics.hpp"
@@ -38,6 +40,8 @@ class LoopbackBackend final : public HardwareInterface {
   }
 
   HwResult write(const JointTargets& t) override {
+    for (const double q : t.position)
+      if (!std::isfinite(q)) return HwResult::kFault;  // the contract of every backend
     if (t.torque_enable) pending_ = t.position;  // relaxed: joints stay where they are
     return HwResult::kOk;
   }

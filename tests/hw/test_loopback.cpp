@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "hexapod/core/kinematics.hpp"
 #include "hexapod/hw/loopback.hpp"
 
@@ -30,6 +32,23 @@ TEST(Loopback, CommandsBecomeMeasurementsOnePeriodLater) {
   hw->write(t);
   hw->read(0.04, s);
   EXPECT_DOUBLE_EQ(s.position[4], stand[4] + 0.1);
+}
+
+// The result contract every backend keeps (hw/hardware.hpp): the sim and the Dynamixel backend
+// have the same test in tests/sim and tests/dynamixel.
+TEST(Loopback, ANonFiniteGoalIsRefusedWithAFaultAndNothingMoves) {
+  const RobotModel m = load_robot_model(HEXAPOD_DEFAULT_ROBOT_FILE);
+  auto hw = make_loopback_backend(m, {});
+  ASSERT_EQ(hw->start(), HwResult::kOk);
+  RobotState s;
+  ASSERT_EQ(hw->read(0.0, s), HwResult::kOk);
+  const JointVector before = s.position;
+  JointTargets t;
+  t.position = before;
+  t.position[7] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(hw->write(t), HwResult::kFault);
+  ASSERT_EQ(hw->read(0.02, s), HwResult::kOk);
+  EXPECT_EQ(s.position, before);
 }
 
 }  // namespace

@@ -67,7 +67,9 @@ class HardwareInterface {
   virtual HwResult start() = 0;
   // Latest state at time now (s, steady clock of the caller). Fills out even on failure (last good).
   virtual HwResult read(double now, RobotState& out) = 0;
-  // Executes targets. Callers pass targets through SafetyFilter first (last-line safety).
+  // Executes targets. Callers pass targets through SafetyFilter first (last-line safety). The
+  // contract of every backend: a goal that is not finite is refused with kFault and nothing of
+  // that write is applied; a goal outside the servo's range is clamped and counted.
   virtual HwResult write(const JointTargets& targets) = 0;
   // Move to the safe state (hold or relax, per backend) and release the hardware.
   virtual void stop() = 0;
