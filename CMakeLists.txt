@@ -47,7 +47,7 @@ if(HEXAPOD_FUZZERS)
 endif()
 
 # One folder per target, in dependency order (README: the architecture table).
-foreach(area core fuzzy servo hw proc protocol dynamixel emulator sim msgs dds urdf service apps experiment interop)
+foreach(area core fuzzy servo hw proc protocol dynamixel emulator sim msgs dds mcap urdf service apps record experiment interop)
   add_subdirectory(src/${area})
 endforeach()
 

@@ -192,6 +192,31 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
+    <!-- hexapod_record's reader of the best-effort streams (joint_states, imu, joint_commands,
+         sim_truth): deep enough that no sample is dropped between two listener calls, no deadline. -->
+    <data_reader profile_name="stream_record_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>BEST_EFFORT</kind>
+          <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period>DURATION_INFINITY</period></deadline>
+        <latencyBudget><duration><sec>0</sec><nanosec>0</nanosec></duration></latencyBudget>
+        <lifespan><duration>DURATION_INFINITY</duration></lifespan>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>DURATION_INFINITY</lease_duration>
+        </liveliness>
+        <ownership><kind>SHARED</kind></ownership>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
     <!-- joint_commands: control -> gateway, one per received joint state. Offered deadline 2 periods. -->
     <data_writer profile_name="command_stream_writer">
       <topic>

@@ -69,12 +69,7 @@ class RobotFixture : public ::testing::Test {
   using Verdict = std::optional<std::pair<bool, std::string>>;
   Verdict send_gait(std::uint8_t command, std::uint8_t controller, std::uint32_t id, double period = 1.6,
                     std::chrono::milliseconds timeout = std::chrono::seconds(5)) {
-    if (!gait_writer_) {
-      gait_writer_ = std::make_unique<dds::Writer<hexapod_msgs::msg::GaitCommand>>(
-          ctx_->create_writer<hexapod_msgs::msg::GaitCommand>(dds::topics::kGaitCommand, dds::profiles::kGaitCommand.writer));
-      verdicts_ = std::make_unique<dds::Reader<hexapod_msgs::msg::GaitState>>(
-          ctx_->create_reader<hexapod_msgs::msg::GaitState>(dds::topics::kGaitState, dds::profiles::kState.reader));
-    }
+    make_gait_writer();
     const auto end = std::chrono::steady_clock::now() + timeout;
     if (!gait_writer_->wait_for_readers(1, timeout)) return std::nullopt;
     hexapod_msgs::msg::GaitCommand m;
@@ -94,6 +89,12 @@ class RobotFixture : public ::testing::Test {
     return std::nullopt;
   }
 
+  // True once n readers of gait_command (the control service, a recorder ...) have matched.
+  bool wait_for_gait_readers(int n, std::chrono::milliseconds timeout = std::chrono::seconds(10)) {
+    make_gait_writer();
+    return gait_writer_->wait_for_readers(n, timeout);
+  }
+
   // True once the control service's stability says it walks (steps 2-4), within `limit`.
   bool wait_walking(std::chrono::seconds limit = std::chrono::seconds(10)) {
     auto stability = ctx_->create_reader<hexapod_msgs::msg::StabilityState>(topics::kStability, profiles::kState.reader);
@@ -104,6 +105,14 @@ class RobotFixture : public ::testing::Test {
       std::this_thread::sleep_for(milliseconds(5));
     }
     return false;
+  }
+
+  void make_gait_writer() {
+    if (gait_writer_) return;
+    gait_writer_ = std::make_unique<dds::Writer<hexapod_msgs::msg::GaitCommand>>(
+        ctx_->create_writer<hexapod_msgs::msg::GaitCommand>(dds::topics::kGaitCommand, dds::profiles::kGaitCommand.writer));
+    verdicts_ = std::make_unique<dds::Reader<hexapod_msgs::msg::GaitState>>(
+        ctx_->create_reader<hexapod_msgs::msg::GaitState>(dds::topics::kGaitState, dds::profiles::kState.reader));
   }
 
   std::string profile_ = "hexapod_participant_loopback";  // the services' and hexapod_cmd's

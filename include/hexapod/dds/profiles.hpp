@@ -32,6 +32,10 @@ inline constexpr std::string_view kGaitCommandQueueWriter = "gait_command_queue_
 inline constexpr EndpointProfile kState{"state_writer", "state_reader"};
 // stability: as kState, the writer keeps 1 s of samples for repairs; the recorder's reader keeps all.
 inline constexpr EndpointProfile kStability{"stability_writer", "stability_record_reader"};
+// The MCAP recorder's reader of the best-effort streams: best effort, volatile, keep last 256, no
+// deadline (it must not lose a sample between two listener calls; the reliable topics it reads
+// with kStability.reader).
+inline constexpr std::string_view kStreamRecordReader = "stream_record_reader";
 // /diagnostics: reliable, transient local, keep last 1.
 inline constexpr EndpointProfile kDiagnostics{"diagnostics_writer", "diagnostics_reader"};
 }  // namespace profiles
