@@ -12,4 +12,4 @@ hexapod_executable(hexapod_experiment SOURCES experiment_main.cpp
   LIBS hexapod_experiment_lib hexapod_service CLI11::CLI11 nlohmann_json::nlohmann_json)
 # Next to hexapod_gateway and hexapod_control, in the build tree as when installed: it finds them there.
 set_target_properties(hexapod_experiment PROPERTIES RUNTIME_OUTPUT_DIRECTORY "$<TARGET_FILE_DIR:hexapod_gateway>")
-add_dependencies(hexapod_experiment hexapod_gateway hexapod_control)
+add_dependencies(hexapod_experiment hexapod_gateway hexapod_control hexapod_record)

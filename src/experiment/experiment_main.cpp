@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
   app.add_option("--fuzzy", fuzzy_file, "In-process: fuzzy rule base (FLL) [default: config/fuzzy_pd.fll]");
   app.add_option("--namespace", c.ros_namespace, "Robot namespace")->capture_default_str();
   app.add_flag("--no-render", [&c](std::int64_t) { c.render = false; }, "Do not render pictures");
+  app.add_flag("--mcap", c.mcap, "Also record every topic of each run into <run>.mcap with hexapod_record (--engine dds)");
   // The study (issue: the paper's result with statistics). In-process runs: study.hpp.
   std::string engine = "auto";
   int seeds = 1;
@@ -214,6 +215,10 @@ int main(int argc, char** argv) {
   if (engine == "dds" && (stance_height > 0.0 || !compensation.empty())) {
     std::fprintf(stderr, "hexapod_experiment: --stance-height and --compensation are in-process options "
                          "(with --engine dds, edit the robot description given with --robot)\n");
+    return kExitUsage;
+  }
+  if (engine == "inproc" && c.mcap) {
+    std::fprintf(stderr, "hexapod_experiment: --mcap records the DDS topics of --engine dds runs; in-process runs have none\n");
     return kExitUsage;
   }
   if (engine == "inproc") {

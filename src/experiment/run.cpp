@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "hexapod/proc/child_process.hpp"
@@ -83,6 +84,15 @@ RunResult run_one(const RunSpec& spec, const RunConfig& c, const RobotModel& mod
     o.deadline_scale = c.period_ms / 20.0;
     o.ros_namespace = c.ros_namespace;
     Recorder rec(o);
+    // With --mcap, hexapod_record beside the run's own recorder: the gateway then waits for three
+    // joint-state subscribers, so the file starts with the run's first period.
+    std::optional<proc::ChildProcess> mcap;
+    if (c.mcap) {
+      res.mcap_path = stem + ".mcap";
+      auto record_args = common_args(c, "hexapod_record");
+      record_args.insert(record_args.end(), {"--out", res.mcap_path, "--summary", stem + ".mcap.json"});
+      mcap.emplace(record_args, env, stem + ".record.log");
+    }
 
     auto control_args = common_args(c, "hexapod_control");
     control_args.insert(control_args.end(), {"--controller", spec.controller, "--lockstep"});
@@ -106,7 +116,7 @@ RunResult run_one(const RunSpec& spec, const RunConfig& c, const RobotModel& mod
     gateway_args.insert(gateway_args.end(), {"--backend", "sim", "--lockstep", "--slope-deg", fmt(spec.slope_deg),
                                              "--slope-direction-deg", fmt(c.slope_direction_deg), "--seed",
                                              std::to_string(c.seed), "--duration", fmt(c.duration_s),
-                                             "--wait-subscribers", "2"});  // control and this recorder
+                                             "--wait-subscribers", c.mcap ? "3" : "2"});  // control, this recorder (, hexapod_record)
     if (!res.png_path.empty()) gateway_args.insert(gateway_args.end(), {"--render", res.png_path});
     gateway_args.insert(gateway_args.end(), c.gateway_args.begin(), c.gateway_args.end());
     proc::ChildProcess gateway(gateway_args, env, stem + ".gateway.log");
@@ -161,6 +171,10 @@ RunResult run_one(const RunSpec& spec, const RunConfig& c, const RobotModel& mod
     std::this_thread::sleep_for(milliseconds(200));  // the last samples in flight
     if (const int rc = control.terminate(milliseconds(5000)); rc != 0)
       return finish(RunStatus::kFailed, failure(control, "did not stop cleanly on SIGTERM (status " + std::to_string(rc) + ")"));
+    if (mcap) {
+      if (const int rc = mcap->terminate(milliseconds(5000)); rc != 0)
+        return finish(RunStatus::kFailed, failure(*mcap, "did not write its file (status " + std::to_string(rc) + ")"));
+    }
 
     std::vector<Row> rows = rec.rows();
     if (rows.empty() || rec.truth_samples() == 0)

@@ -137,6 +137,16 @@ McapRecorder::McapRecorder(const dds::ContextOptions& options, mcap::Writer& out
 
 McapRecorder::~McapRecorder() = default;
 
+void McapRecorder::flush() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (stopped_ || !error_.empty()) return;
+  try {
+    out_.flush();
+  } catch (const std::exception& e) {
+    error_ = e.what();
+  }
+}
+
 void McapRecorder::stop() {
   std::lock_guard<std::mutex> lock(mutex_);
   stopped_ = true;

@@ -49,7 +49,12 @@ int main(int argc, char** argv) {
     writer.open(out_file, wo);
     hexapod::record::McapRecorder recorder(context_options(common), writer, idl_dir);
     const auto t0 = std::chrono::steady_clock::now();
+    auto next_flush = t0 + std::chrono::seconds(1);
     while (!stop) {
+      if (std::chrono::steady_clock::now() >= next_flush) {
+        recorder.flush();
+        next_flush += std::chrono::seconds(1);
+      }
       if (common.duration > 0.0 &&
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= common.duration)
         break;

@@ -1,8 +1,9 @@
 # hexapod_experiment: the summary maths on synthetic rows, the command line, and one tiny grid run
 # end to end (real gateway, control and plot processes).
 add_executable(test_experiment test_summary.cpp test_experiment_cli.cpp test_study.cpp test_headline.cpp)
-target_link_libraries(test_experiment PRIVATE hexapod_experiment_lib hexapod_core hexapod_sim hexapod_hw hexapod_fuzzy GTest::gtest_main hexapod_test_support hexapod_warnings)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(test_experiment PRIVATE hexapod_experiment_lib hexapod_mcap nlohmann_json::nlohmann_json hexapod_core hexapod_sim hexapod_hw hexapod_fuzzy GTest::gtest_main hexapod_test_support hexapod_warnings)
 target_compile_definitions(test_experiment PRIVATE
   HEXAPOD_EXPERIMENT_EXE="$<TARGET_FILE:hexapod_experiment>")
-add_dependencies(test_experiment hexapod_experiment hexapod_gateway hexapod_control)
+add_dependencies(test_experiment hexapod_experiment hexapod_gateway hexapod_control hexapod_record)
 gtest_discover_tests(test_experiment DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 150 LABELS experiment)

@@ -11,7 +11,9 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include "hexapod/mcap/reader.hpp"
 #include "process.hpp"
 
 namespace {
@@ -153,6 +155,39 @@ TEST(ExperimentRun, TinyGridWritesEveryOutput) {
   for (const char* fig : {"fig22_margin_vs_time.png", "fig24_26_imu_x.png"}) EXPECT_TRUE(is_png(dir / fig)) << fig;
   EXPECT_NE(report.find("fig22_margin_vs_time.png"), std::string::npos);
   EXPECT_NE(report.find("Against the paper"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(ExperimentCli, McapWithTheInProcessEngineIsAUsageError) {
+  const Outcome o = run_experiment({"--engine", "inproc", "--mcap", "--out", temp_path("bad")}, std::chrono::seconds(20));
+  EXPECT_EQ(o.rc, 64) << o.out;
+  EXPECT_NE(o.out.find("--mcap"), std::string::npos) << o.out;
+}
+
+// --mcap: hexapod_record beside each DDS run, from the run's first period (the lockstep gateway
+// waits for it), every period of the run in the file.
+TEST(ExperimentRun, McapRecordsEveryPeriodOfTheRun) {
+  const fs::path dir = temp_path("mcap_run");
+  fs::remove_all(dir);
+  const Outcome o = run_experiment({"--engine", "dds", "--slopes", "0", "--controllers", "fuzzy", "--duration", "4", "--mcap",
+                                    "--no-render", "--no-plots", "--out", dir.string(), "--domain",
+                                    std::to_string(hexapod::dds::test::random_domain())},
+                                   std::chrono::seconds(120));
+  ASSERT_EQ(o.rc, 0) << o.out;
+  std::ifstream in(dir / "slope0_fuzzy.mcap.json");
+  const auto s = nlohmann::json::parse(in, nullptr, false);
+  ASSERT_TRUE(s.is_object()) << o.out;
+  EXPECT_EQ(s["lost"], 0);
+  std::uint64_t joint_states = 0;
+  for (const auto& t : s["topics"])
+    if (t["topic"] == "/hexapod/joint_states") joint_states = t["written"];
+  EXPECT_GE(joint_states, 200u);  // 4 simulated seconds at 50 Hz
+  hexapod::mcap::Reader reader((dir / "slope0_fuzzy.mcap").string());
+  std::uint64_t read = 0;
+  const auto st = reader.read_all([&](const hexapod::mcap::Message&) { ++read; });
+  EXPECT_TRUE(reader.complete());
+  EXPECT_FALSE(st.truncated);
+  EXPECT_EQ(read, s["messages"].get<std::uint64_t>());
   fs::remove_all(dir);
 }
 

@@ -40,6 +40,7 @@ struct RunConfig {
   std::string log_level = "warn";
   std::string posture_law;     // hexapod_control --posture-law; empty: the robot description's
   std::vector<std::string> gateway_args;  // more hexapod_gateway options (servo control-table overrides)
+  bool mcap = false;           // also record every topic of each run with hexapod_record (<stem>.mcap)
 };
 
 enum class RunStatus { kOk, kFailed, kTimedOut, kCancelled };
@@ -53,6 +54,7 @@ struct RunResult {
   double sim_s = 0.0;  // simulated seconds recorded
   double restarted_at_s = -1.0;  // simulated time STAND/WALK were re-sent after a start-up hold, or -1
   std::string csv_path, png_path;
+  std::string mcap_path;  // with RunConfig::mcap
 };
 
 // File stem of a run: "slope22_fuzzy".

@@ -38,6 +38,9 @@ class McapRecorder {
   McapRecorder(const McapRecorder&) = delete;
   McapRecorder& operator=(const McapRecorder&) = delete;
 
+  // Closes the open chunk, so that what was recorded so far survives a SIGKILL (hexapod_record
+  // calls it every second: the writer's own interval is only checked on a write).
+  void flush();
   // Stops writing: what arrives afterwards is not recorded, so counts() is then final.
   void stop();
   std::vector<TopicCount> counts() const;
