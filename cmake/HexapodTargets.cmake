@@ -9,6 +9,10 @@
 # usage requirement of the library. A source that includes hexapod/<x>/... without linking the
 # library of <x> (directly, or through a PUBLIC dependency) fails with "No such file or directory".
 # tests/layering checks that this holds.
+#
+# And the direction: the top-level CMakeLists.txt adds the folders in dependency order, and a
+# library may link only project libraries of folders added before its own, so a dependency that
+# points up the stack (core linking service, say) stops the configure with the pair named.
 
 # The include root of one area's public headers, created at configure time.
 function(hexapod_include_root area out_var)
@@ -25,6 +29,12 @@ function(hexapod_library name)
   if(NOT arg_AREA OR NOT arg_SOURCES)
     message(FATAL_ERROR "hexapod_library(${name}): AREA and SOURCES are required")
   endif()
+  foreach(dep IN LISTS arg_PUBLIC arg_PRIVATE)
+    if(dep MATCHES "^hexapod_" AND NOT TARGET ${dep})
+      message(FATAL_ERROR "${name} (src/${arg_AREA}) links ${dep}, which is not defined yet: a library may "
+        "depend only on the folders before its own in the top-level CMakeLists.txt (dependency order)")
+    endif()
+  endforeach()
   add_library(${name} STATIC ${arg_SOURCES})
   add_library(hexapod::${arg_AREA} ALIAS ${name})
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${arg_AREA})

@@ -11,3 +11,10 @@ endforeach()
 set_tests_properties(layering_core_includes_core PROPERTIES LABELS "unit;layering" RESOURCE_LOCK build_tree)
 set_tests_properties(layering_core_includes_sim PROPERTIES LABELS "unit;layering" RESOURCE_LOCK build_tree
   PASS_REGULAR_EXPRESSION "hexapod/sim/world.hpp: No such file or directory")
+
+# The direction itself: a library linking one of a folder added after its own stops the configure.
+add_test(NAME layering_a_dependency_up_the_stack_stops_the_configure
+  COMMAND "${CMAKE_COMMAND}" -S "${CMAKE_CURRENT_SOURCE_DIR}/direction" -B "${CMAKE_CURRENT_BINARY_DIR}/direction"
+          -DHEXAPOD_ROOT=${PROJECT_SOURCE_DIR})
+set_tests_properties(layering_a_dependency_up_the_stack_stops_the_configure PROPERTIES LABELS "unit;layering"
+  PASS_REGULAR_EXPRESSION "hexapod_low \\(src/low\\) links hexapod_high, which is not defined yet")
