@@ -1,3 +1,3 @@
 add_executable(bench_control_tick bench_control_tick.cpp)
-target_link_libraries(bench_control_tick PRIVATE hexapod_core benchmark::benchmark hexapod_warnings)
-target_compile_definitions(bench_control_tick PRIVATE HEXAPOD_CONFIG_DIR="${HEXAPOD_CONFIG_DIR}")
+# hexapod_service for the fuzzy schedule behind the core's GainSchedule (as the control service).
+target_link_libraries(bench_control_tick PRIVATE hexapod_core hexapod_service hexapod_test_support benchmark::benchmark hexapod_warnings)
