@@ -41,11 +41,56 @@ function(_hexapod_idl_includes root rel out_var)
   set(${out_var} "${seen}" PARENT_SCOPE)
 endfunction()
 
+# fastddsgen 2.3.0 rejects a member named like a type of its own module, case aside
+# (geometry_msgs TransformStamped's "Transform transform": "already defined"), a struct named like
+# a keyword (std_msgs' String), both of which rosidl accepts, and a type included twice. Such a member is written as an escaped identifier ("_transform": the same name in
+# IDL, and fastddsgen's C++ accessor stays transform()) in a copy of the tree that only fastddsgen
+# reads; rosidl_parser, which refuses escaped identifiers, keeps reading idl/ itself.
+function(_hexapod_idl_fastddsgen_tree root out_root)
+  file(GLOB_RECURSE idls RELATIVE "${root}" "${root}/*.idl")
+  foreach(rel IN LISTS idls)
+    file(READ "${root}/${rel}" text)
+    string(REPLACE ";" "@SEMICOLON@" patched "${text}")  # a ';' would split CMake lists
+    if(rel MATCHES "^([A-Za-z0-9_]+)/msg/")
+      set(pkg "${CMAKE_MATCH_1}")
+      string(REGEX MATCHALL " ${pkg}::msg::[A-Za-z0-9_]+ [a-z0-9_]+@SEMICOLON@" members "${patched}")
+      foreach(member IN LISTS members)
+        string(REGEX MATCH "::msg::([A-Za-z0-9_]+) ([a-z0-9_]+)@" _ "${member}")
+        set(name "${CMAKE_MATCH_2}")
+        string(TOLOWER "${CMAKE_MATCH_1}" type_lower)
+        if(type_lower STREQUAL name)
+          string(REPLACE " ${name}@" " _${name}@" escaped "${member}")
+          string(REPLACE "${member}" "${escaped}" patched "${patched}")
+        endif()
+      endforeach()
+    endif()
+    # std_msgs' "struct String": an IDL keyword, case aside; fastddsgen wants it escaped too.
+    string(REPLACE "struct String {" "struct _String {" patched "${patched}")
+    string(REPLACE "@SEMICOLON@" ";" patched "${patched}")
+    # rosidl's IDL has no include guards, and fastddsgen's preprocessor would define a type twice
+    # where includes meet (Marker includes Point and Pose, Pose includes Point).
+    string(MAKE_C_IDENTIFIER "HEXAPOD_IDL_${rel}" guard)
+    string(TOUPPER "${guard}" guard)
+    set(patched "#ifndef ${guard}\n#define ${guard}\n${patched}\n#endif  // ${guard}\n")
+    set(current "")
+    if(EXISTS "${out_root}/${rel}")
+      file(READ "${out_root}/${rel}" current)
+    endif()
+    if(NOT current STREQUAL patched)  # rewrite only on change: its time stamp drives the rebuild
+      file(WRITE "${out_root}/${rel}" "${patched}")
+    endif()
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${root}/${rel}")
+  endforeach()
+endfunction()
+
 function(hexapod_idl_generate out_sources_var)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "ROOT;OUTPUT_DIR" "FILES")
   if(NOT arg_ROOT OR NOT arg_OUTPUT_DIR OR NOT arg_FILES)
     message(FATAL_ERROR "hexapod_idl_generate: ROOT, OUTPUT_DIR and FILES are required")
   endif()
+  set(source_root "${arg_ROOT}")
+  set(arg_ROOT "${arg_OUTPUT_DIR}/.idl")
+  _hexapod_idl_fastddsgen_tree("${source_root}" "${arg_ROOT}")
   set(sources "")
   foreach(rel IN LISTS arg_FILES)
     if(NOT rel MATCHES "^([A-Za-z0-9_]+)/msg/([A-Za-z0-9_]+)\\.idl$")
@@ -61,7 +106,6 @@ function(hexapod_idl_generate out_sources_var)
     list(TRANSFORM outputs PREPEND "${out}/")
 
     _hexapod_idl_includes("${arg_ROOT}" "${rel}" included_idls)
-    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${idl}")
 
     set(copies "")
     foreach(file IN LISTS own_outputs)

@@ -2,14 +2,26 @@
 # (src/msgs) and Cyclone's idlc (src/interop) both generate from.
 set(HEXAPOD_IDL_FILES
   builtin_interfaces/msg/Time.idl
+  builtin_interfaces/msg/Duration.idl
   std_msgs/msg/Header.idl
+  std_msgs/msg/String.idl
+  std_msgs/msg/ColorRGBA.idl
   geometry_msgs/msg/Point.idl
   geometry_msgs/msg/Point32.idl
   geometry_msgs/msg/Polygon.idl
   geometry_msgs/msg/Quaternion.idl
   geometry_msgs/msg/Vector3.idl
+  geometry_msgs/msg/Pose.idl
+  geometry_msgs/msg/Transform.idl
+  geometry_msgs/msg/TransformStamped.idl
   sensor_msgs/msg/JointState.idl
   sensor_msgs/msg/Imu.idl
+  sensor_msgs/msg/CompressedImage.idl
+  tf2_msgs/msg/TFMessage.idl
+  visualization_msgs/msg/UVCoordinate.idl
+  visualization_msgs/msg/MeshFile.idl
+  visualization_msgs/msg/Marker.idl
+  visualization_msgs/msg/MarkerArray.idl
   diagnostic_msgs/msg/KeyValue.idl
   diagnostic_msgs/msg/DiagnosticStatus.idl
   diagnostic_msgs/msg/DiagnosticArray.idl

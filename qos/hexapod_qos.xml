@@ -528,6 +528,94 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
+    <!-- hexapod_state_publisher: robot_description and /tf_static, written once. As ROS 2's
+         robot_state_publisher and tf2's static broadcaster: reliable, transient local, keep last 1,
+         so an RViz or tf2 listener that starts later gets them at once. -->
+    <data_writer profile_name="latched_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline><period>DURATION_INFINITY</period></deadline>
+        <latencyBudget><duration><sec>0</sec><nanosec>0</nanosec></duration></latencyBudget>
+        <lifespan><duration>DURATION_INFINITY</duration></lifespan>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>DURATION_INFINITY</lease_duration>
+        </liveliness>
+        <ownership><kind>SHARED</kind></ownership>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+
+    <!-- /tf: every joint state (50 Hz). tf2's dynamic broadcaster QoS: reliable, volatile, keep last
+         100; keep last, so a slow listener never blocks the writer (it loses the oldest). -->
+    <data_writer profile_name="tf_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period>DURATION_INFINITY</period></deadline>
+        <latencyBudget><duration><sec>0</sec><nanosec>0</nanosec></duration></latencyBudget>
+        <lifespan><duration>DURATION_INFINITY</duration></lifespan>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>DURATION_INFINITY</lease_duration>
+        </liveliness>
+        <ownership><kind>SHARED</kind></ownership>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+
+    <!-- stability_markers: every stability sample. Reliable, volatile, keep last 1: RViz's Marker
+         display subscribes reliable by default, and only the newest picture matters. -->
+    <data_writer profile_name="markers_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period>DURATION_INFINITY</period></deadline>
+        <latencyBudget><duration><sec>0</sec><nanosec>0</nanosec></duration></latencyBudget>
+        <lifespan><duration>DURATION_INFINITY</duration></lifespan>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>DURATION_INFINITY</lease_duration>
+        </liveliness>
+        <ownership><kind>SHARED</kind></ownership>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+
     <!-- hexapod_participant_loopback for up to 32 participants on one domain (tests/interop: two
          robots, their monitors and the test itself). -->
     <participant profile_name="hexapod_participant_loopback_many">

@@ -1,13 +1,14 @@
 #!/bin/bash
-# A 30 s walk of the simulated robot up 26 deg recorded with hexapod_record, checked by the MCAP
-# project's reader, replayed into hexapod_monitor.
+# A 30 s walk of the simulated robot up 26 deg, with hexapod_state_publisher's TF and markers,
+# recorded with hexapod_record, checked by the MCAP project's reader, replayed into hexapod_monitor.
 set -e
 cd "$(dirname "$0")/.."
 export ROS_DOMAIN_ID=223
 B=build/src/apps
-P="--profile hexapod_participant_loopback --log-level warn"
+P="--profile hexapod_participant_loopback_many --log-level warn"  # more than 4 participants
 $B/hexapod_gateway --backend sim --slope-deg 26 $P --duration 45 > /tmp/r30.gw.log 2>&1 &
 $B/hexapod_control --controller fuzzy $P --duration 45 > /tmp/r30.ctl.log 2>&1 &
+$B/hexapod_state_publisher $P --duration 45 > /tmp/r30.sp.log 2>&1 &
 $B/hexapod_record $P --out /tmp/walk30.mcap --summary /tmp/walk30.json --duration 38 2> /tmp/r30.rec.log &
 rec=$!
 sleep 2

@@ -7,7 +7,17 @@ cmake_minimum_required(VERSION 3.8)
 project(hexapod_msgs)
 
 find_package(ament_cmake REQUIRED)
-find_package(rosidl_default_generators REQUIRED)
+# A ROS 2 distro has rosidl_default_generators (C, C++, Python, typesupports). Debian 12 has only
+# the C and C++ generators: found directly, each registers itself as a rosidl_generate_interfaces
+# extension. That is the CI build (scripts/ros2-colcon-build.sh); it gives headers and the C
+# library, no typesupport, so nothing that can go on a wire.
+find_package(rosidl_default_generators QUIET)
+if(NOT rosidl_default_generators_FOUND)
+  message(STATUS "hexapod_msgs: no rosidl_default_generators; C and C++ generators only")
+  find_package(rosidl_cmake REQUIRED)
+  find_package(rosidl_generator_c REQUIRED)
+  find_package(rosidl_generator_cpp REQUIRED)
+endif()
 find_package(builtin_interfaces REQUIRED)
 find_package(geometry_msgs REQUIRED)
 find_package(std_msgs REQUIRED)
@@ -27,5 +37,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "${idl_pkg_dir}:msg/SimTruth.idl"
   DEPENDENCIES builtin_interfaces geometry_msgs std_msgs)
 
-ament_export_dependencies(rosidl_default_runtime)
+if(rosidl_default_generators_FOUND)
+  ament_export_dependencies(rosidl_default_runtime)
+endif()  # else the generators export rosidl_runtime_c and _cpp themselves
 ament_package()

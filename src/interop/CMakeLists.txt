@@ -31,3 +31,8 @@ target_include_directories(hexapod_cyclone_msgs SYSTEM PUBLIC "${CMAKE_CURRENT_B
 add_executable(hexapod_cyclone_client cyclone_client/main.c cyclone_client/checks.c)
 target_link_libraries(hexapod_cyclone_client PRIVATE hexapod_cyclone_msgs m hexapod_warnings)
 set_target_properties(hexapod_cyclone_client PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+
+# What RViz / Foxglove get from hexapod_state_publisher, read by the second vendor.
+add_executable(hexapod_cyclone_viz cyclone_client/viz_main.c cyclone_client/checks.c)
+target_link_libraries(hexapod_cyclone_viz PRIVATE hexapod_cyclone_msgs m hexapod_warnings)
+set_target_properties(hexapod_cyclone_viz PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)

@@ -7,7 +7,8 @@ on the wire as pkg::msg::dds_::X_. So each `struct X { ... };` becomes
 pkg::msg::dds_::Y_. Constant modules (X_Constants) and typedefs stay where they are: they never reach
 the wire. @verbatim and @default annotations are dropped: idlc 0.10 does not know the first and
 its C generator ignores the second (with a warning), and neither changes anything on the wire.
-Includes keep their paths, so the output tree mirrors idl/.
+Includes keep their paths, so the output tree mirrors idl/; each file gets an include guard, which
+rosidl's IDL lacks, because includes meet (Marker includes Point and Pose, Pose includes Point).
 
 usage: ros2_wire_idl.py IN.idl OUT.idl
 """
@@ -99,8 +100,9 @@ def main(argv: list) -> int:
         print("ros2_wire_idl: %s: malformed IDL (%s)" % (argv[1], e), file=sys.stderr)
         return 1
     header = "// Generated from %s by src/interop/ros2_wire_idl.py: do not edit.\n" % argv[1]
+    guard = "HEXAPOD_WIRE_" + re.sub(r"[^A-Za-z0-9]", "_", argv[1].split("/idl/")[-1]).upper()
     with open(argv[2], "w", encoding="utf-8") as f:
-        f.write(header + text)
+        f.write("%s#ifndef %s\n#define %s\n%s\n#endif\n" % (header, guard, guard, text))
     return 0
 
 

@@ -133,6 +133,12 @@ McapRecorder::McapRecorder(const dds::ContextOptions& options, mcap::Writer& out
       p::kState.writer);
   add(std::common_type<diagnostic_msgs::msg::DiagnosticArray>{}, t::kDiagnostics, "diagnostic_msgs/msg/DiagnosticArray",
       reliable, p::kDiagnostics.writer);
+  // hexapod_state_publisher's topics, so a recording opens in Foxglove's 3D panel as the live robot.
+  add(std::common_type<std_msgs::msg::String>{}, t::kRobotDescription, "std_msgs/msg/String", reliable, p::kLatchedWriter);
+  add(std::common_type<tf2_msgs::msg::TFMessage>{}, t::kTfStatic, "tf2_msgs/msg/TFMessage", reliable, p::kLatchedWriter);
+  add(std::common_type<tf2_msgs::msg::TFMessage>{}, t::kTf, "tf2_msgs/msg/TFMessage", reliable, p::kTfWriter);
+  add(std::common_type<visualization_msgs::msg::MarkerArray>{}, t::kStabilityMarkers, "visualization_msgs/msg/MarkerArray",
+      reliable, p::kMarkersWriter);
 }
 
 McapRecorder::~McapRecorder() = default;

@@ -62,6 +62,9 @@ Factory factory_of(const std::string& type) {
   if (type == "hexapod_msgs/msg/StabilityState") return factory<hexapod_msgs::msg::StabilityState>();
   if (type == "hexapod_msgs/msg/GaitState") return factory<hexapod_msgs::msg::GaitState>();
   if (type == "diagnostic_msgs/msg/DiagnosticArray") return factory<diagnostic_msgs::msg::DiagnosticArray>();
+  if (type == "std_msgs/msg/String") return factory<std_msgs::msg::String>();
+  if (type == "tf2_msgs/msg/TFMessage") return factory<tf2_msgs::msg::TFMessage>();
+  if (type == "visualization_msgs/msg/MarkerArray") return factory<visualization_msgs::msg::MarkerArray>();
   return {};
 }
 

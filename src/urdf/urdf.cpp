@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "hexapod/core/kinematics.hpp"
+#include "hexapod/core/units.hpp"
+#include "hexapod/urdf/tree.hpp"
 
 namespace hexapod::interop {
 namespace {
@@ -51,11 +53,43 @@ void fixed_joint(std::ostringstream& out, const std::string& name, const std::st
 
 }  // namespace
 
+Iso3 base_from_frame0() { return Iso3(Eigen::AngleAxisd(-kPi / 2, Vec3::UnitZ())); }
+
+std::vector<TreeJoint> robot_tree(const RobotModel& model) {
+  std::vector<TreeJoint> tree;
+  tree.push_back({"imu_joint", "base_link", "imu_link", base_from_frame0(), -1});
+  for (std::size_t leg = 0; leg < model.legs.size(); ++leg) {
+    const LegSpec& spec = model.legs[leg];
+    const DhRow& mount = spec.dh[0];
+    const std::string mount_link = spec.name + "_mount_link";
+    tree.push_back({spec.name + "_mount", "base_link", mount_link,
+                    base_from_frame0() * dh_transform(mount.theta_offset, mount.d, mount.a, mount.alpha), -1});
+    std::string parent = mount_link;
+    Iso3 constant = Iso3::Identity();  // what lies between the parent link and this joint's Rz(q)
+    for (std::size_t j = 0; j < kJointsPerLeg; ++j) {
+      const DhRow& r = spec.dh[j + 1];
+      const std::string child = spec.joints[j].name + "_link";
+      tree.push_back({spec.joints[j].name, parent, child, constant * Eigen::AngleAxisd(r.theta_offset, Vec3::UnitZ()),
+                      static_cast<int>(leg * kJointsPerLeg + j)});
+      parent = child;
+      constant = after_theta(r);
+    }
+    tree.push_back({spec.name + "_foot_joint", parent, spec.name + "_foot", constant, -1});
+  }
+  return tree;
+}
+
+Iso3 joint_pose(const TreeJoint& j, double q) {
+  if (j.joint < 0) return j.origin;
+  return j.origin * Eigen::AngleAxisd(q, Vec3::UnitZ());
+}
+
 std::string make_urdf(const RobotModel& model, const std::string& robot_name) {
   std::ostringstream out;
   out << "<?xml version=\"1.0\"?>\n"
-      << "<!-- Generated from " << model.source << " by hexapod_urdf: do not edit. Frame {0} = base_link "
-      << "(chest centre, Y forward, Z up); joint names as on /<namespace>/joint_states. -->\n"
+      << "<!-- Generated from " << model.source << " by hexapod_urdf: do not edit. base_link: chest centre, "
+      << "X forward, Y left, Z up (REP-103); imu_link has the paper's frame {0} axes (X right, Y forward); "
+      << "joint names as on /<namespace>/joint_states. -->\n"
       << "<robot name=\"" << robot_name << "\">\n";
   double body_radius = 0.0;
   for (const auto& leg : model.legs) body_radius = std::max(body_radius, leg.dh[0].a);
@@ -65,30 +99,20 @@ std::string make_urdf(const RobotModel& model, const std::string& robot_name) {
       << "    <inertial><mass value=\"" << num(model.body_mass) << "\"/><inertia ixx=\"" << num(body_i)
       << "\" ixy=\"0\" ixz=\"0\" iyy=\"" << num(body_i) << "\" iyz=\"0\" izz=\"" << num(2 * body_i) << "\"/></inertial>\n"
       << "  </link>\n";
-
-  for (const auto& leg : model.legs) {
-    const std::string mount = leg.name + "_mount_link";
-    out << "  <link name=\"" << mount << "\"/>\n";
-    fixed_joint(out, leg.name + "_mount", "base_link", mount, dh_transform(leg.dh[0].theta_offset, leg.dh[0].d, leg.dh[0].a, leg.dh[0].alpha));
-    std::string parent = mount;
-    Iso3 constant = Iso3::Identity();  // what lies between the parent link and this joint's Rz(q)
-    for (std::size_t j = 0; j < kJointsPerLeg; ++j) {
-      const DhRow& r = leg.dh[j + 1];
-      const JointSpec& js = leg.joints[j];
-      const std::string child = js.name + "_link";
-      const Iso3 joint_origin = constant * Eigen::AngleAxisd(r.theta_offset, Vec3::UnitZ());
-      link(out, child, r.a, js.mass, js.bias);
-      out << "  <joint name=\"" << js.name << "\" type=\"revolute\">\n    " << origin(joint_origin) << "\n"
-          << "    <parent link=\"" << parent << "\"/>\n    <child link=\"" << child << "\"/>\n"
-          << "    <axis xyz=\"0 0 1\"/>\n"
-          << "    <limit lower=\"" << num(js.lower) << "\" upper=\"" << num(js.upper) << "\" effort=\"" << num(js.max_torque)
-          << "\" velocity=\"" << num(js.max_velocity) << "\"/>\n  </joint>\n";
-      parent = child;
-      constant = after_theta(r);
+  for (const TreeJoint& j : robot_tree(model)) {
+    if (j.joint < 0) {
+      out << "  <link name=\"" << j.child << "\"/>\n";
+      fixed_joint(out, j.name, j.parent, j.child, j.origin);
+      continue;
     }
-    const std::string foot = leg.name + "_foot";
-    out << "  <link name=\"" << foot << "\"/>\n";
-    fixed_joint(out, foot + "_joint", parent, foot, constant);
+    const auto k = static_cast<std::size_t>(j.joint);
+    const JointSpec& js = model.joint(k);
+    link(out, j.child, model.legs[k / kJointsPerLeg].dh[k % kJointsPerLeg + 1].a, js.mass, js.bias);
+    out << "  <joint name=\"" << j.name << "\" type=\"revolute\">\n    " << origin(j.origin) << "\n"
+        << "    <parent link=\"" << j.parent << "\"/>\n    <child link=\"" << j.child << "\"/>\n"
+        << "    <axis xyz=\"0 0 1\"/>\n"
+        << "    <limit lower=\"" << num(js.lower) << "\" upper=\"" << num(js.upper) << "\" effort=\"" << num(js.max_torque)
+        << "\" velocity=\"" << num(js.max_velocity) << "\"/>\n  </joint>\n";
   }
   out << "</robot>\n";
   return out.str();

@@ -28,12 +28,16 @@ function(hexapod_interop_process_test name)
   target_compile_definitions(${name} PRIVATE
     HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>"
     HEXAPOD_CYCLONE_CLIENT="$<TARGET_FILE:hexapod_cyclone_client>"
+    HEXAPOD_CYCLONE_VIZ="$<TARGET_FILE:hexapod_cyclone_viz>"
     HEXAPOD_IP="${HEXAPOD_IP}")
-  add_dependencies(${name} hexapod_gateway hexapod_control hexapod_cmd hexapod_monitor hexapod_cyclone_client)
+  add_dependencies(${name} hexapod_gateway hexapod_control hexapod_cmd hexapod_monitor hexapod_state_publisher
+                   hexapod_cyclone_client hexapod_cyclone_viz)
 endfunction()
 
 hexapod_interop_process_test(test_cyclone test_cyclone.cpp)
 gtest_discover_tests(test_cyclone PROPERTIES TIMEOUT 120 LABELS interop)
+hexapod_interop_process_test(test_state_publisher test_state_publisher.cpp)
+gtest_discover_tests(test_state_publisher PROPERTIES TIMEOUT 150 LABELS interop)
 
 # --- ROS 2 interface package: references idl/ (no copies) and parses with Debian's rosidl -----------
 find_program(HEXAPOD_ROSIDL rosidl REQUIRED)

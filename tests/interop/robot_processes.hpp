@@ -44,9 +44,11 @@ class RobotProcesses {
     auto g = service_args("hexapod_gateway", o_);
     g.insert(g.end(), o_.backend.begin(), o_.backend.end());
     g.insert(g.end(), {"--safe-timeout", "0.5"});
-    gateway_ = std::make_unique<Child>(in_netns(o_.netns, g), dds::test::temp_path(o_.ros_namespace + "_gateway.err"));
+    std::string file = o_.ros_namespace;  // a namespace may hold '/': not in a file name
+    for (char& c : file) c = c == '/' ? '_' : c;
+    gateway_ = std::make_unique<Child>(in_netns(o_.netns, g), dds::test::temp_path(file + "_gateway.err"));
     control_ = std::make_unique<Child>(in_netns(o_.netns, service_args("hexapod_control", o_)),
-                                       dds::test::temp_path(o_.ros_namespace + "_control.err"));
+                                       dds::test::temp_path(file + "_control.err"));
   }
   bool running() { return gateway_->running() && control_->running(); }
   std::string logs() const { return "gateway: " + gateway_->stderr_text() + "\ncontrol: " + control_->stderr_text(); }

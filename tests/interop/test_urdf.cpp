@@ -1,7 +1,9 @@
 // The generated URDF, read back with urdfdom (an independent parser): its joints are exactly the
 // robot description's, with its limits, and composing its joint origins and rotations from
-// base_link to each <leg>_foot reproduces hexapod::foot_position.
+// base_link to each <leg>_foot reproduces hexapod::foot_position turned into REP-103's base_link,
+// and so does robot_tree(), the list /tf is published from.
 #include <cmath>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -14,6 +16,7 @@
 
 #include "hexapod/core/kinematics.hpp"
 #include "hexapod/core/model.hpp"
+#include "hexapod/urdf/tree.hpp"
 #include "hexapod/urdf/urdf.hpp"
 
 namespace hexapod::interop {
@@ -86,12 +89,47 @@ TEST_F(Urdf, JointChainReproducesFootPosition) {
   }
   for (const auto& q : configs) {
     for (std::size_t leg = 0; leg < kLegs; ++leg) {
-      const Vec3 want = foot_position(robot_.legs[leg], leg_angles(q, leg));
+      const Vec3 want = base_from_frame0() * foot_position(robot_.legs[leg], leg_angles(q, leg));
       const Vec3 got = chain(*model_, robot_.legs[leg].name + "_foot", robot_, q).translation();
       EXPECT_LT((got - want).norm(), 1e-9) << robot_.legs[leg].name << " got " << got.transpose() << " want "
                                            << want.transpose();
     }
   }
+}
+
+// What /tf publishes (robot_tree, joint_pose) composes to the same feet as the URDF's chain.
+TEST_F(Urdf, RobotTreeComposesToTheURDFsFeet) {
+  std::mt19937 rng(11);
+  const auto tree = robot_tree(robot_);
+  for (int n = 0; n < 10; ++n) {
+    JointVector q{};
+    for (std::size_t k = 0; k < kJoints; ++k)
+      q[k] = std::uniform_real_distribution<double>(robot_.joint(k).lower, robot_.joint(k).upper)(rng);
+    std::map<std::string, Iso3> in_base{{"base_link", Iso3::Identity()}};
+    for (const TreeJoint& j : tree) {
+      ASSERT_TRUE(in_base.count(j.parent)) << j.name << ": parent " << j.parent << " not before it";
+      in_base[j.child] = in_base[j.parent] * joint_pose(j, j.joint >= 0 ? q[static_cast<std::size_t>(j.joint)] : 0.0);
+    }
+    for (const auto& leg : robot_.legs) {
+      const Vec3 urdf_foot = chain(*model_, leg.name + "_foot", robot_, q).translation();
+      EXPECT_LT((in_base.at(leg.name + "_foot").translation() - urdf_foot).norm(), 1e-12) << leg.name;
+    }
+  }
+  EXPECT_EQ(tree.size(), model_->joints_.size());
+}
+
+// REP-103: X forward, Y left. The front legs (FL1, FR1) are ahead, the FL legs on the left; imu_link
+// keeps frame {0}'s axes, whose Y is forward.
+TEST_F(Urdf, BaseLinkIsXForwardYLeftAndImuLinkHasFrame0Axes) {
+  JointVector q{};
+  ASSERT_EQ(standing_pose(robot_, q), IkStatus::kOk);
+  for (const char* front : {"FL1", "FR1"}) EXPECT_GT(chain(*model_, std::string(front) + "_foot", robot_, q).translation().x(), 0.05);
+  for (const char* left : {"FL1", "FL2", "FL3"}) EXPECT_GT(chain(*model_, std::string(left) + "_foot", robot_, q).translation().y(), 0.05);
+  for (const char* right : {"FR1", "FR2", "FR3"}) EXPECT_LT(chain(*model_, std::string(right) + "_foot", robot_, q).translation().y(), -0.05);
+  ASSERT_TRUE(model_->getLink("imu_link"));
+  const Iso3 imu = chain(*model_, "imu_link", robot_, q);
+  EXPECT_LT((imu.rotation() * Vec3::UnitY() - Vec3::UnitX()).norm(), 1e-12);   // imu Y = forward
+  EXPECT_LT((imu.rotation() * Vec3::UnitX() + Vec3::UnitY()).norm(), 1e-12);   // imu X = right
 }
 
 TEST_F(Urdf, EveryLegEndsInAFootLinkUnderBaseLink) {

@@ -20,6 +20,11 @@ inline constexpr std::string_view kGaitCommand = "gait_command";      // hexapod
 inline constexpr std::string_view kGaitState = "gait_state";          // hexapod_msgs/GaitState
 inline constexpr std::string_view kSimTruth = "sim_truth";            // hexapod_msgs/SimTruth (sim only)
 inline constexpr std::string_view kDiagnostics = "/diagnostics";      // diagnostic_msgs/DiagnosticArray
+// hexapod_state_publisher: what RViz and Foxglove read (tf2's topics are global; frames carry a prefix).
+inline constexpr std::string_view kRobotDescription = "robot_description";  // std_msgs/String (URDF)
+inline constexpr std::string_view kTf = "/tf";                              // tf2_msgs/TFMessage
+inline constexpr std::string_view kTfStatic = "/tf_static";                 // tf2_msgs/TFMessage
+inline constexpr std::string_view kStabilityMarkers = "stability_markers";  // visualization_msgs/MarkerArray
 }  // namespace topics
 
 // Fully qualified ROS name: "/" + namespace + "/" + name, or name itself when absolute.

@@ -38,6 +38,13 @@ inline constexpr EndpointProfile kStability{"stability_writer", "stability_recor
 inline constexpr std::string_view kStreamRecordReader = "stream_record_reader";
 // /diagnostics: reliable, transient local, keep last 1.
 inline constexpr EndpointProfile kDiagnostics{"diagnostics_writer", "diagnostics_reader"};
+// robot_description and /tf_static: reliable, transient local, keep last 1, as ROS 2's
+// robot_state_publisher and tf2's static broadcaster (a late RViz gets them at once).
+inline constexpr std::string_view kLatchedWriter = "latched_writer";
+// /tf: reliable, volatile, keep last 100 (tf2's dynamic broadcaster); never blocks: keep last.
+inline constexpr std::string_view kTfWriter = "tf_writer";
+// stability_markers: reliable, volatile, keep last 1 (RViz's Marker display default).
+inline constexpr std::string_view kMarkersWriter = "markers_writer";
 }  // namespace profiles
 
 }  // namespace hexapod::dds

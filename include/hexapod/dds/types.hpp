@@ -20,6 +20,9 @@
 #include "sensor_msgs/msg/ImuPubSubTypes.h"
 #include "sensor_msgs/msg/JointStatePubSubTypes.h"
 #include "std_msgs/msg/HeaderPubSubTypes.h"
+#include "std_msgs/msg/StringPubSubTypes.h"
+#include "tf2_msgs/msg/TFMessagePubSubTypes.h"
+#include "visualization_msgs/msg/MarkerArrayPubSubTypes.h"
 
 namespace hexapod::dds {
 
@@ -49,6 +52,9 @@ HEXAPOD_DDS_PUBSUB(hexapod_msgs::msg, StabilityState)
 HEXAPOD_DDS_PUBSUB(hexapod_msgs::msg, GaitCommand)
 HEXAPOD_DDS_PUBSUB(hexapod_msgs::msg, GaitState)
 HEXAPOD_DDS_PUBSUB(hexapod_msgs::msg, SimTruth)
+HEXAPOD_DDS_PUBSUB(std_msgs::msg, String)
+HEXAPOD_DDS_PUBSUB(tf2_msgs::msg, TFMessage)
+HEXAPOD_DDS_PUBSUB(visualization_msgs::msg, MarkerArray)
 #undef HEXAPOD_DDS_PUBSUB
 
 }  // namespace hexapod::dds

@@ -1,0 +1,21 @@
+# CI/Debian-only stand-in for ROS 2's builtin_interfaces (README.md): the types of idl/builtin_interfaces that
+# hexapod_msgs needs, generated in place from idl/ like hexapod_msgs itself.
+cmake_minimum_required(VERSION 3.8)
+project(builtin_interfaces)
+
+find_package(ament_cmake REQUIRED)
+find_package(rosidl_default_generators QUIET)
+# A ROS 2 distro: its own builtin_interfaces must not be shadowed.
+if(rosidl_default_generators_FOUND)
+  message(FATAL_ERROR "builtin_interfaces: Debian CI stand-in, not for a ROS 2 machine. "
+    "Build only ros2/hexapod_msgs and ros2/hexapod_viz there (docs/interop.md).")
+endif()
+find_package(rosidl_cmake REQUIRED)
+find_package(rosidl_generator_c REQUIRED)
+find_package(rosidl_generator_cpp REQUIRED)
+
+set(HEXAPOD_IDL_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../../../idl" CACHE PATH "The project's idl/ directory")
+get_filename_component(idl_dir "${HEXAPOD_IDL_DIR}/builtin_interfaces" ABSOLUTE)
+rosidl_generate_interfaces(${PROJECT_NAME}
+  "${idl_dir}:msg/Time.idl")
+ament_package()

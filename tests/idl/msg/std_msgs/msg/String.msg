@@ -1,0 +1,2 @@
+# Fields as in ROS 2 common_interfaces (rolling); comments abridged.
+string data

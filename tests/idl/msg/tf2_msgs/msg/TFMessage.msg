@@ -1,0 +1,2 @@
+# Fields as in ROS 2 geometry2 (rolling).
+geometry_msgs/TransformStamped[] transforms
