@@ -474,6 +474,36 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
+    <!-- hexapod_record on /tf and stability_markers, whose writers are volatile (tf2's and RViz's
+         convention): as stability_record_reader, but volatile, which a volatile writer matches. -->
+    <data_reader profile_name="volatile_record_reader">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>1000</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period>DURATION_INFINITY</period></deadline>
+        <latencyBudget><duration><sec>0</sec><nanosec>0</nanosec></duration></latencyBudget>
+        <lifespan><duration>DURATION_INFINITY</duration></lifespan>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>DURATION_INFINITY</lease_duration>
+        </liveliness>
+        <ownership><kind>SHARED</kind></ownership>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
 
     <!-- /diagnostics: services -> monitors, about 1 Hz. -->
     <data_writer profile_name="diagnostics_writer">

@@ -14,11 +14,11 @@
 #     governance.p7s                 discovery, liveliness and data encrypted, no unauthenticated joins
 #     permissions.p7s                its one grant (what it may publish and subscribe)
 #   OUT_DIR/public/                  the unsigned documents, for reading
-# Names: gateway control monitor operator. `--secure OUT_DIR` reads OUT_DIR/<identity>/ only.
+# Names: gateway control monitor operator state_publisher. `--secure OUT_DIR` reads OUT_DIR/<identity>/ only.
 #
 # Options:
 #   --ca DIR              sign with the CAs of an earlier run (DIR/ca/) instead of making new ones
-#   --identities "A B"    identities to make (default: gateway control monitor operator)
+#   --identities "A B"    identities to make (default: gateway control monitor operator state_publisher)
 #   --valid-from  T       validity of identities and grants, T as YYYYMMDDHHMMSSZ (UTC);
 #   --valid-until T       default: today 00:00:00Z until 2 years later. The CAs are valid 10 years.
 #   --domains "LO HI"     DDS domains the governance and grants cover (default: 0 232)
@@ -35,7 +35,7 @@ usage() {
 
 OUT=""
 CA_FROM=""
-IDENTITIES="gateway control monitor operator"
+IDENTITIES="gateway control monitor operator state_publisher"
 VALID_FROM="$(date -u +%Y%m%d)000000Z"
 VALID_UNTIL=""
 DOMAIN_MIN=0
@@ -64,8 +64,8 @@ fi
 is_time "$VALID_UNTIL" || { echo "make-certs.sh: --valid-until '$VALID_UNTIL' is not YYYYMMDDHHMMSSZ" >&2; exit 64; }
 [ "$VALID_FROM" \< "$VALID_UNTIL" ] || { echo "make-certs.sh: --valid-from must be before --valid-until" >&2; exit 64; }
 for id in $IDENTITIES; do
-  case "$id" in gateway|control|monitor|operator) ;; *)
-    echo "make-certs.sh: unknown identity '$id' (gateway control monitor operator)" >&2; exit 64 ;;
+  case "$id" in gateway|control|monitor|operator|state_publisher) ;; *)
+    echo "make-certs.sh: unknown identity '$id' (gateway control monitor operator state_publisher)" >&2; exit 64 ;;
   esac
 done
 
@@ -187,8 +187,8 @@ cat > "$OUT/public/governance.xml" <<GOV
 </dds>
 GOV
 
-# DDS topic names of the ROS topics: rt/<namespace>/<topic>, /diagnostics is absolute.
-topics() { for t in "$@"; do case "$t" in diagnostics) echo "<topic>rt/diagnostics</topic>" ;; *) echo "<topic>rt/*/$t</topic>" ;; esac; done; }
+# DDS topic names of the ROS topics: rt/<namespace>/<topic>; /diagnostics, /tf and /tf_static are absolute.
+topics() { for t in "$@"; do case "$t" in diagnostics|tf|tf_static) echo "<topic>rt/$t</topic>" ;; *) echo "<topic>rt/*/$t</topic>" ;; esac; done; }
 rule() {  # rule "publish topics" "subscribe topics"
   echo "      <allow_rule>"
   echo "        $DOMAINS"
@@ -196,7 +196,8 @@ rule() {  # rule "publish topics" "subscribe topics"
   [ -z "$2" ] || { echo "        <subscribe><topics>"; topics $2 | sed 's/^/          /'; echo "        </topics></subscribe>"; }
   echo "      </allow_rule>"
 }
-ALL_TOPICS="joint_states imu joint_commands stability gait_state diagnostics sim_truth"
+VIEW_TOPICS="robot_description tf tf_static stability_markers"  # hexapod_state_publisher's
+ALL_TOPICS="joint_states imu joint_commands stability gait_state diagnostics sim_truth $VIEW_TOPICS"
 grant() {  # grant NAME "publish" "subscribe"
   subject="$(openssl x509 -in "$OUT/$1/$1.pem" -noout -subject -nameopt RFC2253 | sed 's/^subject=//')"
   echo "    <grant name=\"$1\">"
@@ -231,6 +232,7 @@ for id in $IDENTITIES; do
     control) permissions control "joint_commands stability gait_state" "joint_states imu gait_command diagnostics" ;;
     monitor) permissions monitor "" "$ALL_TOPICS" ;;
     operator) permissions operator "gait_command" "$ALL_TOPICS" ;;
+    state_publisher) permissions state_publisher "$VIEW_TOPICS" "joint_states imu stability" ;;
   esac
   sign "$OUT/public/governance.xml" "$OUT/$id/governance.p7s"
   sign "$OUT/public/permissions_$id.xml" "$OUT/$id/permissions.p7s"

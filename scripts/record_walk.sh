@@ -19,7 +19,7 @@ wait $rec
 cat /tmp/r30.rec.log
 ls -la /tmp/walk30.mcap
 wait
-node tests/mcap/js/check_recording.mjs build/tests/record/js /tmp/walk30.mcap /tmp/walk30.json
+node tests/mcap/js/check_recording.mjs "$PWD/build/tests/record/js" /tmp/walk30.mcap /tmp/walk30.json
 $B/hexapod_monitor --json --refresh 1 $P --duration 48 > /tmp/r30.mon.jsonl 2>/tmp/r30.mon.err &
 mon=$!
 sleep 0.5

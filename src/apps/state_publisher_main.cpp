@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
                "picture (/NS/stability_markers), so RViz or Foxglove show the robot with no ROS 2 node running.\n"
                "Reads only; commands nothing."};
   StatePublisherOptions o;
-  o.common.identity = "monitor";  // DDS-Security: reads the robot's state like a monitor
+  o.common.identity = "state_publisher";  // DDS-Security: its own grant (scripts/make-certs.sh)
   add_common_options(app, o.common);
   std::string prefix;
   auto* prefix_opt = app.add_option("--frame-prefix", prefix,

@@ -136,9 +136,9 @@ McapRecorder::McapRecorder(const dds::ContextOptions& options, mcap::Writer& out
   // hexapod_state_publisher's topics, so a recording opens in Foxglove's 3D panel as the live robot.
   add(std::common_type<std_msgs::msg::String>{}, t::kRobotDescription, "std_msgs/msg/String", reliable, p::kLatchedWriter);
   add(std::common_type<tf2_msgs::msg::TFMessage>{}, t::kTfStatic, "tf2_msgs/msg/TFMessage", reliable, p::kLatchedWriter);
-  add(std::common_type<tf2_msgs::msg::TFMessage>{}, t::kTf, "tf2_msgs/msg/TFMessage", reliable, p::kTfWriter);
+  add(std::common_type<tf2_msgs::msg::TFMessage>{}, t::kTf, "tf2_msgs/msg/TFMessage", p::kVolatileRecordReader, p::kTfWriter);
   add(std::common_type<visualization_msgs::msg::MarkerArray>{}, t::kStabilityMarkers, "visualization_msgs/msg/MarkerArray",
-      reliable, p::kMarkersWriter);
+      p::kVolatileRecordReader, p::kMarkersWriter);
 }
 
 McapRecorder::~McapRecorder() = default;

@@ -36,6 +36,9 @@ inline constexpr EndpointProfile kStability{"stability_writer", "stability_recor
 // deadline (it must not lose a sample between two listener calls; the reliable topics it reads
 // with kStability.reader).
 inline constexpr std::string_view kStreamRecordReader = "stream_record_reader";
+// The recorder's reader of the reliable volatile topics (/tf, stability_markers): as
+// kStability.reader, but volatile, since a transient-local reader matches no volatile writer.
+inline constexpr std::string_view kVolatileRecordReader = "volatile_record_reader";
 // /diagnostics: reliable, transient local, keep last 1.
 inline constexpr EndpointProfile kDiagnostics{"diagnostics_writer", "diagnostics_reader"};
 // robot_description and /tf_static: reliable, transient local, keep last 1, as ROS 2's

@@ -42,7 +42,41 @@ typedef struct state {
   bool polygon_seen, text_seen;
   int spheres_max;
   char failure[512];
+  FILE *dump; /* --dump: the last /tf_static, /tf and marker array as JSON, for a picture */
+  bool dumped_tf, dumped_markers;
 } state;
+
+static void dump_transforms(FILE *f, const char *key, const tf2_msgs_msg_dds__TFMessage_ *m) {
+  fprintf(f, "{\"%s\": [", key);
+  for (uint32_t i = 0; i < m->transforms._length; ++i) {
+    const geometry_msgs_msg_dds__TransformStamped_ *t = &m->transforms._buffer[i];
+    const geometry_msgs_msg_dds__Vector3_ *p = &t->transform.translation;
+    const geometry_msgs_msg_dds__Quaternion_ *r = &t->transform.rotation;
+    fprintf(f, "%s{\"parent\": \"%s\", \"child\": \"%s\", \"t\": [%.9g, %.9g, %.9g], \"q\": [%.9g, %.9g, %.9g, %.9g]}",
+            i ? ", " : "", t->header.frame_id, t->child_frame_id, p->x, p->y, p->z, r->w, r->x, r->y, r->z);
+  }
+  fprintf(f, "]}\n");
+}
+
+static void dump_markers(FILE *f, const visualization_msgs_msg_dds__MarkerArray_ *m) {
+  fprintf(f, "{\"markers\": [");
+  for (uint32_t i = 0; i < m->markers._length; ++i) {
+    const visualization_msgs_msg_dds__Marker_ *k = &m->markers._buffer[i];
+    fprintf(f, "%s{\"type\": %d, \"frame\": \"%s\", \"position\": [%.9g, %.9g, %.9g], \"color\": [%.3g, %.3g, %.3g], \"text\": \"%s\", \"points\": [",
+            i ? ", " : "", (int)k->type, k->header.frame_id, k->pose.position.x, k->pose.position.y, k->pose.position.z,
+            k->color.r, k->color.g, k->color.b, k->text ? k->text : "");
+    for (uint32_t j = 0; j < k->points._length; ++j)
+      fprintf(f, "%s[%.9g, %.9g, %.9g]", j ? ", " : "", k->points._buffer[j].x, k->points._buffer[j].y, k->points._buffer[j].z);
+    fprintf(f, "]}");
+  }
+  fprintf(f, "]}\n");
+}
+
+static bool moved(const state *s) {
+  for (size_t k = 0; k < s->n_joints; ++k)
+    if (!s->joints[k].seen || s->joints[k].max_turn_deg < s->min_motion_deg) return false;
+  return true;
+}
 
 static void fail(state *s, const char *what) {
   if (s->failure[0] == '\0') snprintf(s->failure, sizeof s->failure, "%s", what);
@@ -95,6 +129,7 @@ static void on_static(state *s, const tf2_msgs_msg_dds__TFMessage_ *m) {
   }
   if (!ok) fail(s, "/tf_static: imu_link, a leg's mount or a foot is missing (or not prefixed)");
   s->static_ok = ok;
+  if (s->dump) dump_transforms(s->dump, "tf_static", m);
 }
 
 /* Angle in degrees between two unit quaternions. */
@@ -124,6 +159,10 @@ static void on_tf(state *s, const tf2_msgs_msg_dds__TFMessage_ *m) {
       if (d > j->max_turn_deg) j->max_turn_deg = d;
     }
   }
+  if (s->dump && moved(s)) {
+    dump_transforms(s->dump, "tf", m);
+    s->dumped_tf = true;
+  }
 }
 
 static void on_markers(state *s, const visualization_msgs_msg_dds__MarkerArray_ *m) {
@@ -144,16 +183,16 @@ static void on_markers(state *s, const visualization_msgs_msg_dds__MarkerArray_ 
       s->text_seen = true;
   }
   if (spheres > s->spheres_max) s->spheres_max = spheres;
+  if (s->dump && moved(s)) {
+    dump_markers(s->dump, m);
+    s->dumped_markers = true;
+  }
 }
 
-static bool moved(const state *s) {
-  for (size_t k = 0; k < s->n_joints; ++k)
-    if (!s->joints[k].seen || s->joints[k].max_turn_deg < s->min_motion_deg) return false;
-  return true;
-}
 
 static bool complete(const state *s) {
-  return s->description_ok && s->static_ok && s->root_seen && moved(s) && s->polygon_seen && s->text_seen && s->spheres_max >= 2;
+  return s->description_ok && s->static_ok && s->root_seen && moved(s) && s->polygon_seen && s->text_seen && s->spheres_max >= 2 &&
+         (s->dump == NULL || (s->dumped_tf && s->dumped_markers));
 }
 
 static dds_qos_t *tool_qos(bool transient_local, int depth) {
@@ -176,7 +215,8 @@ static dds_entity_t reader(dds_entity_t p, const dds_topic_descriptor_t *desc, c
 static int parse(int argc, char **argv, state *s) {
   static const struct option longopts[] = {{"namespace", required_argument, NULL, 'n'}, {"frame-prefix", required_argument, NULL, 'f'},
                                            {"joint-names", required_argument, NULL, 'j'}, {"timeout", required_argument, NULL, 't'},
-                                           {"min-motion-deg", required_argument, NULL, 'm'}, {"help", no_argument, NULL, 'h'},
+                                           {"min-motion-deg", required_argument, NULL, 'm'}, {"dump", required_argument, NULL, 'd'},
+                                           {"help", no_argument, NULL, 'h'},
                                            {NULL, 0, NULL, 0}};
   static char prefix_buf[kName];
   s->ns = "hexapod";
@@ -188,6 +228,10 @@ static int parse(int argc, char **argv, state *s) {
     switch (c) {
       case 'n': s->ns = optarg; break;
       case 'f': s->prefix = optarg; break;
+      case 'd':
+        s->dump = fopen(optarg, "w");
+        if (s->dump == NULL) return fprintf(stderr, "hexapod_cyclone_viz: cannot write --dump '%s': %s\n", optarg, strerror(errno)), 2;
+        break;
       case 'j':
         if (strlen(optarg) >= sizeof s->names_buf) return fprintf(stderr, "hexapod_cyclone_viz: --joint-names is too long\n"), 2;
         strcpy(s->names_buf, optarg);
@@ -205,8 +249,9 @@ static int parse(int argc, char **argv, state *s) {
       }
       case 'h':
         printf("usage: hexapod_cyclone_viz --joint-names A,B,... [--namespace NS] [--frame-prefix P] [--timeout S]\n"
-               "                           [--min-motion-deg D]\n"
+               "                           [--min-motion-deg D] [--dump FILE]\n"
                "  --frame-prefix   TF frame prefix (default NS/); --timeout s (default 30); --min-motion-deg (default 1)\n"
+               "  --dump           JSON lines of /tf_static, and of /tf and the markers once every joint moved\n"
                "Domain: ROS_DOMAIN_ID (default 0). Cyclone configuration: CYCLONEDDS_URI.\n");
         exit(0);
       default: return 2;
@@ -279,6 +324,7 @@ int main(int argc, char **argv) {
          s.description_ok ? "ok" : "missing", s.static_ok ? "ok" : "missing", s.tf_messages, s.root_seen ? "seen" : "missing",
          least, s.marker_arrays, s.polygon_seen ? "seen" : "missing", s.spheres_max, s.text_seen ? "seen" : "missing");
   dds_delete(p);
+  if (s.dump) fclose(s.dump);
   if (s.failure[0] == '\0' && !complete(&s)) fail(&s, "not everything was seen before the timeout");
   if (s.failure[0] != '\0') return fprintf(stderr, "hexapod_cyclone_viz: FAIL %s\n", s.failure), 1;
   printf("hexapod_cyclone_viz: OK\n");
