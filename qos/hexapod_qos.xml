@@ -145,14 +145,19 @@
       </rtps>
     </participant>
 
-    <!-- joint_states, imu: gateway -> control, one sample per loop period. Offered deadline 2 periods. -->
+    <!-- joint_states, imu, sim_truth: gateway -> control, one sample per loop period. Offered deadline
+         2 periods. Reliable, as REP-2003 asks of sensor drivers: every reader then matches, a ROS 2
+         node with the default (reliable) QoS too, while the consumers here read best effort, and
+         keep last 1 never blocks a write. Measured (bench/dds/run_qos_bench.sh build 5 20, 500 Hz,
+         two monitors, 5 interleaved rounds): loop p50 1.07x the best-effort writers' (95 % CI 0.99 to
+         1.15) with best-effort readers; 1.44x (1.14 to 1.74) while two readers subscribe reliable. -->
     <data_writer profile_name="sensor_stream_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
         <reliability>
-          <kind>BEST_EFFORT</kind>
+          <kind>RELIABLE</kind>
           <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time>
         </reliability>
         <durability><kind>VOLATILE</kind></durability>

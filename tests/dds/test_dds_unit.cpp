@@ -289,19 +289,22 @@ TEST(Profiles, GiveTheDocumentedQos) {
   const auto T = hd::kDefaultLoopPeriod;
   struct Expect {
     hd::EndpointProfile profile;
-    bool reliable;
+    bool writer_reliable, reader_reliable;
     bool transient_local;
     std::int32_t writer_depth, reader_depth;  // 0: KEEP_ALL, bounded by resource limits
     std::chrono::nanoseconds writer_deadline, reader_deadline;  // 0: infinite
   };
   const Expect expectations[] = {
-      {hd::profiles::kSensorStream, false, false, 1, 1, 2 * T, 3 * T},
-      {hd::profiles::kCommandStream, false, false, 1, 4, 2 * T, 3 * T},
-      {hd::profiles::kGaitCommand, true, true, 1, 0, 0ns, 0ns},
-      {{hd::profiles::kGaitCommandQueueWriter, hd::profiles::kGaitCommand.reader}, true, true, 0, 0, 0ns, 0ns},
-      {hd::profiles::kState, true, true, 1, 1, 0ns, 0ns},
-      {hd::profiles::kStability, true, true, 50, 0, 0ns, 0ns},
-      {hd::profiles::kDiagnostics, true, true, 1, 16, 0ns, 0ns},  // reader: a topic shared by every robot
+      {hd::profiles::kSensorStream, true, false, false, 1, 1, 2 * T, 3 * T},  // REP-2003: reliable driver
+      {hd::profiles::kCommandStream, false, false, false, 1, 4, 2 * T, 3 * T},
+      {hd::profiles::kGaitCommand, true, true, true, 1, 0, 0ns, 0ns},
+      {{hd::profiles::kGaitCommandQueueWriter, hd::profiles::kGaitCommand.reader}, true, true, true, 0, 0, 0ns, 0ns},
+      {hd::profiles::kState, true, true, true, 1, 1, 0ns, 0ns},
+      {hd::profiles::kStability, true, true, true, 50, 0, 0ns, 0ns},
+      {hd::profiles::kDiagnostics, true, true, true, 1, 16, 0ns, 0ns},  // reader: a topic shared by every robot
+      {{hd::profiles::kLatchedWriter, hd::profiles::kState.reader}, true, true, true, 1, 1, 0ns, 0ns},
+      {{hd::profiles::kTfWriter, hd::profiles::kVolatileRecordReader}, true, true, false, 100, 0, 0ns, 0ns},
+      {{hd::profiles::kMarkersWriter, hd::profiles::kVolatileRecordReader}, true, true, false, 1, 0, 0ns, 0ns},
   };
   int k = 0;
   for (const auto& e : expectations) {
@@ -311,10 +314,10 @@ TEST(Profiles, GiveTheDocumentedQos) {
     auto r = context.create_reader<std_msgs::msg::Header>(topic, e.profile.reader);
     const auto wq = w.entity()->get_qos();
     const auto rq = r.entity()->get_qos();
-    const auto reliability = e.reliable ? RELIABLE_RELIABILITY_QOS : BEST_EFFORT_RELIABILITY_QOS;
+    const auto kind = [](bool reliable) { return reliable ? RELIABLE_RELIABILITY_QOS : BEST_EFFORT_RELIABILITY_QOS; };
     const auto durability = e.transient_local ? TRANSIENT_LOCAL_DURABILITY_QOS : VOLATILE_DURABILITY_QOS;
-    EXPECT_EQ(wq.reliability().kind, reliability);
-    EXPECT_EQ(rq.reliability().kind, reliability);
+    EXPECT_EQ(wq.reliability().kind, kind(e.writer_reliable));
+    EXPECT_EQ(rq.reliability().kind, kind(e.reader_reliable));
     EXPECT_EQ(wq.durability().kind, durability);
     EXPECT_EQ(rq.durability().kind, durability);
     for (const auto& [q, depth] : {std::pair{wq.history(), e.writer_depth}, std::pair{rq.history(), e.reader_depth}}) {
@@ -355,7 +358,8 @@ TEST(Profiles, DeadlineScaleMultipliesOnlyTheDeadline) {
   auto r = context.create_reader<sensor_msgs::msg::JointState>(hd::topics::kJointStates, hd::profiles::kSensorStream.reader);
   EXPECT_EQ(w.entity()->get_qos().deadline().period.to_ns(), 4'000'000);
   EXPECT_EQ(r.entity()->get_qos().deadline().period.to_ns(), 6'000'000);
-  EXPECT_EQ(w.entity()->get_qos().reliability().kind, BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(w.entity()->get_qos().reliability().kind, RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(r.entity()->get_qos().reliability().kind, BEST_EFFORT_RELIABILITY_QOS);
   EXPECT_EQ(r.entity()->get_qos().history().depth, 1);
   auto g = context.create_writer<hexapod_msgs::msg::GaitCommand>(hd::topics::kGaitCommand, hd::profiles::kGaitCommand.writer);
   EXPECT_EQ(g.entity()->get_qos().deadline().period, eprosima::fastrtps::c_TimeInfinite);
