@@ -14,6 +14,7 @@ set(HEXAPOD_IDL_FILES
   geometry_msgs/msg/Pose.idl
   geometry_msgs/msg/Transform.idl
   geometry_msgs/msg/TransformStamped.idl
+  geometry_msgs/msg/Twist.idl
   sensor_msgs/msg/JointState.idl
   sensor_msgs/msg/Imu.idl
   sensor_msgs/msg/CompressedImage.idl

@@ -197,6 +197,32 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
+    <!-- cmd_vel (geometry_msgs/Twist) -> control: best effort, volatile, keep last 1, no deadline, so
+         any Twist publisher matches (teleop_twist_keyboard and Nav2 publish reliable, volatile). The
+         control service's timeout is the walk lease each Twist renews (0.5 s), not a deadline. -->
+    <data_reader profile_name="cmd_vel_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>BEST_EFFORT</kind>
+          <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period>DURATION_INFINITY</period></deadline>
+        <latencyBudget><duration><sec>0</sec><nanosec>0</nanosec></duration></latencyBudget>
+        <lifespan><duration>DURATION_INFINITY</duration></lifespan>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>DURATION_INFINITY</lease_duration>
+        </liveliness>
+        <ownership><kind>SHARED</kind></ownership>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
     <!-- hexapod_record's reader of the best-effort streams (joint_states, imu, joint_commands,
          sim_truth): deep enough that no sample is dropped between two listener calls, no deadline. -->
     <data_reader profile_name="stream_record_reader">

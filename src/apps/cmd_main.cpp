@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   common.identity = "operator";  // --secure: the identity that may send gait commands
   std::string command, controller = "fuzzy";
   double step_length = 0.0, step_height = 0.0, period = 0.0, timeout = 5.0, lease = 0.0;
+  double vx = 0.0, vy = 0.0, yaw_rate = 0.0;
   app.add_option("command", command, "stand | walk | stop | relax")->required()->check(CLI::IsMember({"stand", "walk", "stop", "relax"}));
   add_common_options(app, common);
   auto* length_opt = app.add_option("--step-length", step_length, "walk: stride per step, m [default: the robot description's]");
@@ -29,6 +30,10 @@ int main(int argc, char** argv) {
   auto* period_opt = app.add_option("--gait-period", period, "walk: one gait cycle (steps 2, 3, 4), s [default: the robot description's]");
   app.add_option("--for", lease, "walk: seconds the walk lasts unless renewed by another walk; 0: the control service's "
                  "default, 60 s (a walk never lasts forever)")->capture_default_str()->check(CLI::Range(0.0, 3600.0));
+  auto* vx_opt = app.add_option("--vx", vx, "walk: body velocity forward, m/s (base_link x); any of --vx --vy --yaw-rate walks "
+                                          "by velocity instead of --step-length straight ahead");
+  auto* vy_opt = app.add_option("--vy", vy, "walk: body velocity to the left, m/s (base_link y)");
+  auto* yaw_opt = app.add_option("--yaw-rate", yaw_rate, "walk: turn rate, rad/s, counter-clockwise seen from above");
   app.add_option("--controller", controller, "none | linear-small | linear-large | fuzzy")->capture_default_str()
       ->check(CLI::IsMember({"none", "linear-small", "linear-large", "fuzzy"}));
   app.add_option("--timeout", timeout, "Seconds to wait for the verdict")->capture_default_str()->check(CLI::Range(0.1, 600.0));
@@ -77,6 +82,13 @@ int main(int argc, char** argv) {
     msg.controller(static_cast<std::uint8_t>(mode));
     msg.command_id(std::random_device{}() | 1u);  // non-zero, unlikely to repeat
     msg.lease_duration(code == 1 ? lease : 0.0);
+    if (vx_opt->count() + vy_opt->count() + yaw_opt->count() > 0) {
+      msg.motion(hexapod_msgs::msg::GaitCommand_Constants::MOTION_VELOCITY);
+      msg.linear_x(vx);
+      msg.linear_y(vy);
+      msg.angular_z(yaw_rate);
+    }
+    msg.gait(hexapod_msgs::msg::GaitCommand_Constants::GAIT_TRIPOD);
     writer.write(msg);
     hexapod_msgs::msg::GaitState state;
     while (std::chrono::steady_clock::now() < deadline) {

@@ -81,7 +81,8 @@ int main(int argc, char** argv) {
   using namespace hexapod::service;
   namespace dds = hexapod::dds;
   CLI::App app{"hexapod_monitor: live view of a robot's topics (rates, deadline misses, stability margin, gait\n"
-               "phase, attitude, faults). Keys with --teleop: w walk, s stop, t stand, r relax,\n"
+               "phase, attitude, faults). Keys with --teleop: w walk, e/x forward/back, a/d turn, z/c sideways\n"
+               "(by velocity), s stop, t stand, r relax,\n"
                "0 none / 1 linear-small / 2 linear-large / 3 fuzzy (next walk), q quit."};
   CommonOptions common;
   common.identity = "monitor";  // subscribes only; --teleop needs --identity operator
@@ -154,7 +155,11 @@ int main(int argc, char** argv) {
     std::vector<dds::Sample<hexapod_msgs::msg::GaitState>> gait_s;
     std::vector<dds::Sample<diagnostic_msgs::msg::DiagnosticArray>> diag_s;
     std::uint8_t teleop_controller = 3;
-    bool teleop_walking = false;  // the last key was w: the walk's lease is renewed
+    bool teleop_walking = false;  // the last key was a walk key: the walk's lease is renewed
+    // The walk the keys ask for: w the paper's step straight ahead; a/d turn on the spot, z/c step
+    // sideways, e/x walk forward/back by velocity (m/s, rad/s in base_link).
+    std::uint8_t teleop_motion = hexapod_msgs::msg::GaitCommand_Constants::MOTION_STEP;
+    double teleop_vx = 0.0, teleop_vy = 0.0, teleop_wz = 0.0;
     auto next_renewal = std::chrono::steady_clock::now();
     std::mt19937 ids(std::random_device{}());
 
@@ -201,6 +206,20 @@ int main(int argc, char** argv) {
         if (k == 'q') break;
         if (k == 't') command = 0;
         if (k == 'w') command = 1;
+        auto by_velocity = [&](double vx, double vy, double wz) {
+          command = 1;
+          teleop_motion = hexapod_msgs::msg::GaitCommand_Constants::MOTION_VELOCITY;
+          teleop_vx = vx;
+          teleop_vy = vy;
+          teleop_wz = wz;
+        };
+        if (k == 'w') teleop_motion = hexapod_msgs::msg::GaitCommand_Constants::MOTION_STEP;
+        if (k == 'e') by_velocity(0.03, 0.0, 0.0);
+        if (k == 'x') by_velocity(-0.03, 0.0, 0.0);
+        if (k == 'a') by_velocity(0.0, 0.0, 0.3);
+        if (k == 'd') by_velocity(0.0, 0.0, -0.3);
+        if (k == 'z') by_velocity(0.0, 0.03, 0.0);
+        if (k == 'c') by_velocity(0.0, -0.03, 0.0);
         if (k == 's') command = 2;
         if (k == 'r') command = 3;
         if (k >= '0' && k <= '3') teleop_controller = static_cast<std::uint8_t>(k - '0');
@@ -220,6 +239,10 @@ int main(int argc, char** argv) {
           c.controller(teleop_controller);
           c.command_id(static_cast<std::uint32_t>(ids()) | 1u);
           c.lease_duration(command == 1 ? kTeleopLease : 0.0);
+          c.motion(teleop_motion);
+          c.linear_x(teleop_vx);
+          c.linear_y(teleop_vy);
+          c.angular_z(teleop_wz);
           teleop_writer->write(c);
         }
       }
@@ -242,7 +265,12 @@ int main(int argc, char** argv) {
           print_json(now);
         } else {
           std::printf("\033[H\033[2J%s", st.render().c_str());
-          if (teleop) std::printf("\nkeys: w walk  s stop  t stand  r relax  0-3 controller (%s)  q quit\n", controller_name(teleop_controller));
+          if (teleop) {
+            std::printf("\nkeys: w walk  e/x forward/back  a/d turn  z/c sideways  s stop  t stand  r relax  0-3 controller (%s)  q quit\n",
+                        controller_name(teleop_controller));
+            if (teleop_motion == hexapod_msgs::msg::GaitCommand_Constants::MOTION_VELOCITY)
+              std::printf("teleop velocity: %+.3f m/s forward, %+.3f m/s left, %+.2f rad/s\n", teleop_vx, teleop_vy, teleop_wz);
+          }
         }
         std::fflush(stdout);
       }

@@ -48,6 +48,21 @@ double swing_lift(double tau, double height) { return height * std::sin(M_PI * t
 
 }  // namespace
 
+Stroke stroke_of(const GaitParams& p) {
+  if (!p.by_velocity) return {0.0, p.step_length, 0.0};
+  const double k = p.period / 1.5;  // s per stroke, so that the mean over a period is the twist
+  return {-p.twist.vy * k, p.twist.vx * k, p.twist.yaw_rate * k};  // base_link (x fwd, y left) -> {0}
+}
+
+Vec3 foot_on_stroke(const Stroke& xi, const Vec3& p_n, double u) {
+  const double th = u * xi.dpsi, c = std::cos(th), s = std::sin(th);
+  // exp of the twist u xi in SE(2): rotation th, translation V(th) (u dx, u dy).
+  const double a = std::abs(th) < 1e-9 ? 1.0 - th * th / 6.0 : s / th;
+  const double b = std::abs(th) < 1e-9 ? th / 2.0 : (1.0 - c) / th;
+  const double tx = u * (a * xi.dx - b * xi.dy), ty = u * (b * xi.dx + a * xi.dy);
+  return {c * p_n.x() - s * p_n.y() + tx, s * p_n.x() + c * p_n.y() + ty, p_n.z()};
+}
+
 const char* to_string(GaitPhase p) {
   switch (p) {
     case GaitPhase::kRelaxed: return "relaxed";
@@ -71,18 +86,23 @@ const char* to_string(GaitCommandType c) {
 }
 
 TripodGait::TripodGait(const RobotModel& model) : model_(model) {
-  params_ = {model.gait.step_length, model.gait.step_height, model.gait.period};
+  params_.step_length = model.gait.step_length;
+  params_.step_height = model.gait.step_height;
+  params_.period = model.gait.period;
+  stroke_ = stroke_of(params_);
 }
 
 CommandResult TripodGait::command(GaitCommandType type, const GaitParams& p, bool guard_enabled) {
   switch (type) {
     case GaitCommandType::kRelax:
+      has_pending_ = false;
       enter(GaitPhase::kRelaxed);
       fault_reason_ = nullptr;
       return accept();
     case GaitCommandType::kStand:
       if (phase_ != GaitPhase::kRelaxed && phase_ != GaitPhase::kStand && phase_ != GaitPhase::kHold)
         return reject(Refusal::kWhileWalking, "cannot stand while walking (phase %s): send stop first", to_string(phase_));
+      has_pending_ = false;
       enter(GaitPhase::kStand);
       fault_reason_ = nullptr;
       return accept();
@@ -93,33 +113,42 @@ CommandResult TripodGait::command(GaitCommandType type, const GaitParams& p, boo
     case GaitCommandType::kWalk: break;
     default: return reject(Refusal::kUnknownCommand, "unknown gait command %d", static_cast<int>(type));
   }
-  if (!std::isfinite(p.step_length) || !std::isfinite(p.step_height) || !std::isfinite(p.period))
-    return reject(Refusal::kNotFinite, "walk parameters must be finite (step_length %g m, step_height %g m, period %g s)", p.step_length, p.step_height, p.period);
+  if (!std::isfinite(p.step_length) || !std::isfinite(p.step_height) || !std::isfinite(p.period) ||
+      !std::isfinite(p.twist.vx) || !std::isfinite(p.twist.vy) || !std::isfinite(p.twist.yaw_rate))
+    return reject(Refusal::kNotFinite, "walk parameters must be finite (step_length %g m, step_height %g m, period %g s, "
+                  "velocity %g m/s, %g m/s, %g rad/s)", p.step_length, p.step_height, p.period, p.twist.vx, p.twist.vy, p.twist.yaw_rate);
   if (p.period < kMinPeriod || p.period > kMaxPeriod)
     return reject(Refusal::kPeriod, "period %g s outside [%g, %g] s", p.period, kMinPeriod, kMaxPeriod);
-  if (p.step_length < 0.0) return reject(Refusal::kStepLength, "step_length %g m is negative", p.step_length);
+  if (!p.by_velocity && p.step_length < 0.0) return reject(Refusal::kStepLength, "step_length %g m is negative", p.step_length);
   if (p.step_height < 0.0 || p.step_height > kMaxStepHeight)
     return reject(Refusal::kStepHeight, "step_height %g m outside [0, %g] m", p.step_height, kMaxStepHeight);
   if (phase_ == GaitPhase::kRelaxed) return reject(Refusal::kRelaxed, "robot is relaxed: send stand first");
+  const Stroke xi = stroke_of(p);
   for (std::size_t i = 0; i < kLegs; ++i) {
-    for (double s : {-0.5 * p.step_length, 0.5 * p.step_length}) {
+    for (double u : {-0.5, -0.25, 0.25, 0.5}) {  // the ends, and between them for a turning stroke's arc
       for (double lift : {0.0, p.step_height}) {
         LegAngles q{};
-        const Vec3 target = neutral_foot(model_, i) + Vec3(0.0, s, lift);
+        const Vec3 target = foot_on_stroke(xi, neutral_foot(model_, i), u) + Vec3(0.0, 0.0, lift);
         const IkStatus st = leg_inverse(model_.legs[i], target, q);
         if (st != IkStatus::kOk)
-          return reject(Refusal::kWorkspace, "step leaves the workspace of leg %s (%s at s = %+.3f m, lift %.3f m)",
-                        model_.legs[i].name.c_str(), to_string(st), s, lift);
+          return reject(Refusal::kWorkspace, "step leaves the workspace of leg %s (%s at u = %+.2f of a stroke of "
+                        "(%+.3f m, %+.3f m, %+.3f rad) in {0}, lift %.3f m)", model_.legs[i].name.c_str(), to_string(st),
+                        u, xi.dx, xi.dy, xi.dpsi, lift);
       }
     }
   }
-  params_ = p;
   guard_enabled_ = guard_enabled;
   stop_requested_ = false;
   fault_reason_ = nullptr;
   if (phase_ == GaitPhase::kStand || phase_ == GaitPhase::kHold) {
+    params_ = p;
+    stroke_ = xi;
+    has_pending_ = false;
     cycles_ = 0;
     enter(GaitPhase::kStep2);
+  } else {  // walking: the new stroke from the next step 2, where every foot is at u = 0
+    pending_ = p;
+    has_pending_ = true;
   }
   return accept();
 }
@@ -139,6 +168,11 @@ double TripodGait::duration(GaitPhase p) const {
 }
 
 void TripodGait::enter(GaitPhase p) {
+  if (p == GaitPhase::kStep2 && has_pending_) {
+    params_ = pending_;
+    stroke_ = stroke_of(params_);
+    has_pending_ = false;
+  }
   phase_ = p;
   t_ = 0.0;
   guard_t_ = 0.0;
@@ -165,12 +199,12 @@ std::array<bool, kLegs> TripodGait::supporting_legs() const {
   return m;
 }
 
-void TripodGait::foot(std::size_t leg, double s, double lift, FootTargets& feet) const {
-  feet[leg] = neutral_foot(model_, leg) + Vec3(0.0, s, lift);
+void TripodGait::foot(std::size_t leg, double u, double lift, FootTargets& feet) const {
+  feet[leg] = foot_on_stroke(stroke_, neutral_foot(model_, leg), u) + Vec3(0.0, 0.0, lift);
 }
 
 void TripodGait::update(double dt, double cog_error, FootTargets& feet) {
-  const double L = params_.step_length, h = params_.step_height;
+  const double L = 1.0, h = params_.step_height;  // s below is a fraction of the stroke
   if (phase_ == GaitPhase::kStep2 && guard_waiting_) {
     if (stop_requested_) {
       stop_requested_ = false;

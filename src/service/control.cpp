@@ -35,6 +35,7 @@ struct ControlService::Impl {
                                                             {{}, {}, [this] { on_imu(); }, {}})),
         gait_reader(dds.create_reader<hexapod_msgs::msg::GaitCommand>(topics::kGaitCommand, profiles::kGaitCommand.reader)),
         diag_reader(dds.create_reader<diagnostic_msgs::msg::DiagnosticArray>(topics::kDiagnostics, profiles::kDiagnostics.reader)),
+        twist_reader(dds.create_reader<geometry_msgs::msg::Twist>(topics::kCmdVel, profiles::kCmdVelReader)),
         cmd_writer(dds.create_writer<hexapod_msgs::msg::JointCommand>(topics::kJointCommands, profiles::kCommandStream.writer)),
         stability_writer(dds.create_writer<hexapod_msgs::msg::StabilityState>(topics::kStability, profiles::kStability.writer)),
         gait_writer(dds.create_writer<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.writer)),
@@ -62,6 +63,8 @@ struct ControlService::Impl {
   void on_imu();
   int run();
   void handle_gait_commands(double now);
+  void handle_cmd_vel();
+  std::string apply(const GaitRequest& req, Refusal& kind);
   void handle_joint_state(double now);
   void watch_sensors(double now);
   void watch_gateway();
@@ -77,6 +80,7 @@ struct ControlService::Impl {
   dds::Reader<sensor_msgs::msg::Imu> imu_reader;
   dds::Reader<hexapod_msgs::msg::GaitCommand> gait_reader;
   dds::Reader<diagnostic_msgs::msg::DiagnosticArray> diag_reader;
+  dds::Reader<geometry_msgs::msg::Twist> twist_reader;
   dds::Writer<hexapod_msgs::msg::JointCommand> cmd_writer;
   dds::Writer<hexapod_msgs::msg::StabilityState> stability_writer;
   dds::Writer<hexapod_msgs::msg::GaitState> gait_writer;
@@ -89,6 +93,8 @@ struct ControlService::Impl {
   hexapod_msgs::msg::StabilityState stability;
   hexapod_msgs::msg::GaitState gait;
   std::vector<dds::Sample<hexapod_msgs::msg::GaitCommand>> gait_commands;
+  geometry_msgs::msg::Twist twist;
+  std::uint64_t twists_received = 0, twists_rejected = 0;
   Stability s;
   JointVector q{}, goal{};
 
@@ -158,23 +164,7 @@ void ControlService::Impl::handle_gait_commands(double now) {
     GaitRequest req;
     Refusal kind = Refusal::kNone;
     std::string why = decode_gait_command(c.data, req, &kind);
-    if (why.empty()) {
-      kind = admission(req.type, hw_fault, sensor_fault);
-      if (kind == Refusal::kHardwareFault) why = "hardware fault: " + hw_fault_reason;
-      if (kind == Refusal::kSensorMissing) why = std::string("sensor data missing: ") + to_string(sensor_fault);
-    }
-    if (why.empty()) {
-      const ControllerMode previous = core.posture().mode();
-      core.set_controller(req.controller);
-      const CommandResult r = core.command(req.type, req.params);
-      if (!r.accepted) {
-        core.set_controller(previous);
-        why = r.why();
-        kind = r.refusal;
-      } else {  // a WALK starts or renews its lease; anything else ends it
-        lease_end = req.type == GaitCommandType::kWalk ? robot_time + req.lease : -1.0;
-      }
-    }
+    if (why.empty()) why = apply(req, kind);
     last_command_id = c.data.command_id();
     last_accepted = why.empty();
     last_reason = why;
@@ -191,6 +181,52 @@ void ControlService::Impl::handle_gait_commands(double now) {
   if (now - last_verdict >= period) {
     last_verdict = now;
     publish_gait_state();
+  }
+}
+
+// Admission by the faults, then the gait's own checks; on acceptance a WALK starts or renews its
+// lease and anything else ends it. Returns the refusal's text, empty when accepted.
+std::string ControlService::Impl::apply(const GaitRequest& req, Refusal& kind) {
+  std::string why;
+  kind = admission(req.type, hw_fault, sensor_fault);
+  if (kind == Refusal::kHardwareFault) return "hardware fault: " + hw_fault_reason;
+  if (kind == Refusal::kSensorMissing) return std::string("sensor data missing: ") + to_string(sensor_fault);
+  const ControllerMode previous = core.posture().mode();
+  core.set_controller(req.controller);
+  const CommandResult r = core.command(req.type, req.params);
+  if (!r.accepted) {
+    core.set_controller(previous);
+    kind = r.refusal;
+    return r.why();
+  }
+  lease_end = req.type == GaitCommandType::kWalk ? robot_time + req.lease : -1.0;
+  return {};
+}
+
+// cmd_vel (geometry_msgs/Twist, as teleop_twist_keyboard, a joystick node or Nav2 send it): each
+// Twist walks at its velocity on a lease of kCmdVelTimeout, so a sender that falls silent stops
+// the robot at the next safe phase; a zero Twist stops it. Step height and period are the robot
+// description's, the controller the one running. Refusals are counted and logged, not answered.
+void ControlService::Impl::handle_cmd_vel() {
+  if (!twist_reader.take_latest(twist)) return;
+  ++twists_received;
+  GaitRequest req;
+  const auto& l = twist.linear();
+  const auto& a = twist.angular();
+  const bool zero = l.x() == 0.0 && l.y() == 0.0 && a.z() == 0.0;
+  req.type = zero ? GaitCommandType::kStop : GaitCommandType::kWalk;
+  req.params = {model.gait.step_length, model.gait.step_height, model.gait.period};
+  req.params.by_velocity = true;
+  req.params.twist = {l.x(), l.y(), a.z()};
+  req.controller = core.posture().mode();
+  req.lease = kCmdVelTimeout;
+  Refusal kind = Refusal::kNone;
+  std::string why;
+  if (!std::isfinite(l.z()) || !std::isfinite(a.x()) || !std::isfinite(a.y())) why = "cmd_vel: a component is not finite";
+  if (why.empty()) why = apply(req, kind);
+  if (!why.empty()) {
+    ++twists_rejected;
+    rejected_log.warn("control: cmd_vel rejected: " + why);
   }
 }
 
@@ -333,6 +369,7 @@ int ControlService::Impl::run() {
     const double now = std::chrono::duration<double>(Clock::now() - t0).count();
     watch_gateway();
     handle_gait_commands(now);
+    handle_cmd_vel();
     watch_sensors(now);
     if (now - last_gait_state >= 1.0) {
       publish_gait_state();
@@ -356,6 +393,7 @@ int ControlService::Impl::run() {
                             {"command_deadline_offered_missed", cmd_offered_missed_in_run},
                             {"command_deadline_offered_missed_total", cmd_writer.status().deadline_missed},
                             {"stability_published", stability_published}, {"walk_leases_expired", leases_expired},
+                            {"cmd_vel_received", twists_received}, {"cmd_vel_rejected", twists_rejected},
                             {"gait_commands", {{"received", commands_received}, {"accepted", commands_accepted},
                                                {"rejected", rejected}, {"rejected_by_kind", rejected_by_kind}}}};
   if (window_open)

@@ -127,7 +127,14 @@ std::string decode_gait_command(const hexapod_msgs::msg::GaitCommand& msg, GaitR
   out.lease = lease == 0.0 ? kDefaultWalkLease : lease;
   out.type = static_cast<GaitCommandType>(msg.command());
   out.controller = static_cast<ControllerMode>(msg.controller());
+  k = Refusal::kUnknownCommand;
+  if (msg.motion() > hexapod_msgs::msg::GaitCommand_Constants::MOTION_VELOCITY)
+    return "unknown motion " + std::to_string(msg.motion()) + " (MOTION_STEP 0, MOTION_VELOCITY 1)";
+  if (msg.gait() != hexapod_msgs::msg::GaitCommand_Constants::GAIT_TRIPOD)
+    return "unknown gait " + std::to_string(msg.gait()) + " (GAIT_TRIPOD 0)";
   out.params = {msg.step_length(), msg.step_height(), msg.period()};
+  out.params.by_velocity = msg.motion() == hexapod_msgs::msg::GaitCommand_Constants::MOTION_VELOCITY;
+  out.params.twist = {msg.linear_x(), msg.linear_y(), msg.angular_z()};
   k = Refusal::kNone;
   return {};
 }

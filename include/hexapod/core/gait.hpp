@@ -10,6 +10,14 @@
 //                     back to the state of step 2.                                   T/4
 // Walking repeats 2-3-4; a stop takes effect at the start of step 2, which returns to step 1.
 // The posture controller runs from the end of step 3 to the end of step 2 (steps 4 and 2).
+//
+// Any direction: s is a fraction u of a stroke, the body's motion while a foot goes from +1/2 to
+// -1/2 on the ground, a planar twist xi = (dx, dy, dpsi) in {0}. A foot at u is at exp(u xi) p_n
+// (p_n its neutral position): a support foot then stays put on the ground for any twist, since the
+// body moves along exp(lambda xi) (a straight line, an arc, or a turn on the spot). The paper's walk
+// is xi = (0, L, 0); a velocity command gives xi = twist * T / 1.5 (the body moves 1.5 strokes
+// per period: 1 in step 3, 1/2 in step 4), so the mean body velocity is the commanded one. A new
+// stroke takes effect at the start of step 2, where every foot is at u = 0, whatever the stroke.
 #pragma once
 
 #include <array>
@@ -27,11 +35,28 @@ enum class SupportSet : std::uint8_t { kAll = 0, kSetA = 1, kSetB = 2, kNone = 3
 const char* to_string(GaitPhase p);
 const char* to_string(GaitCommandType c);
 
+// Body velocity in base_link (REP-103: x forward, y left, z up): m/s, m/s, rad/s.
+struct BodyTwist {
+  double vx = 0.0, vy = 0.0, yaw_rate = 0.0;
+};
+
 struct GaitParams {
-  double step_length = 0.0;  // m
+  GaitParams() = default;
+  GaitParams(double length, double height, double T) : step_length(length), step_height(height), period(T) {}
+  double step_length = 0.0;  // m, the paper's straight walk (used when !by_velocity)
   double step_height = 0.0;  // m
   double period = 0.0;       // s
+  bool by_velocity = false;  // walk at `twist` instead of step_length straight ahead
+  BodyTwist twist;
 };
+
+// The stroke of a walk: the body's planar motion (m, m, rad) in {0} over one stroke.
+struct Stroke {
+  double dx = 0.0, dy = 0.0, dpsi = 0.0;
+};
+Stroke stroke_of(const GaitParams& p);
+// Where a foot with neutral position p_n is at stroke fraction u: exp(u xi) p_n (z unchanged).
+Vec3 foot_on_stroke(const Stroke& xi, const Vec3& p_n, double u);
 
 // Bounds a walk command must respect (beyond the leg workspace, checked with the IK).
 inline constexpr double kMaxPeriod = 30.0;      // s
@@ -60,7 +85,7 @@ const char* to_string(Refusal r);  // short names: "period", "unknown command", 
 struct CommandResult {
   bool accepted = false;
   Refusal refusal = Refusal::kNone;
-  std::array<char, 160> reason{};
+  std::array<char, 256> reason{};
   const char* why() const { return reason.data(); }
 };
 
@@ -94,18 +119,21 @@ class TripodGait {
  private:
   double duration(GaitPhase p) const;
   void enter(GaitPhase p);
-  void foot(std::size_t leg, double s, double lift, FootTargets& feet) const;
+  void foot(std::size_t leg, double u, double lift, FootTargets& feet) const;
 
   const RobotModel& model_;
   GaitPhase phase_ = GaitPhase::kRelaxed;
   GaitParams params_;
+  Stroke stroke_;           // of params_
+  GaitParams pending_;      // a walk's new parameters, taken at the start of step 2
+  bool has_pending_ = false;
   bool guard_enabled_ = false;
   bool guard_waiting_ = false;
   bool stop_requested_ = false;
   double t_ = 0.0;        // time in the current phase (s)
   double guard_t_ = 0.0;  // time spent waiting for the COG (s)
   std::uint32_t cycles_ = 0;
-  std::array<double, kLegs> s_{};  // last offset of each foot along Y0 (m)
+  std::array<double, kLegs> s_{};  // last stroke fraction u of each foot
   const char* fault_reason_ = nullptr;
 };
 

@@ -48,6 +48,9 @@ inline constexpr std::string_view kLatchedWriter = "latched_writer";
 inline constexpr std::string_view kTfWriter = "tf_writer";
 // stability_markers: reliable, volatile, keep last 1 (RViz's Marker display default).
 inline constexpr std::string_view kMarkersWriter = "markers_writer";
+// cmd_vel: best effort, volatile, keep last 1, no deadline: matches any Twist publisher (teleop
+// nodes and Nav2 publish reliable); only the newest velocity matters, its lease is the timeout.
+inline constexpr std::string_view kCmdVelReader = "cmd_vel_reader";
 }  // namespace profiles
 
 }  // namespace hexapod::dds

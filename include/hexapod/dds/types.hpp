@@ -11,6 +11,7 @@
 #include "geometry_msgs/msg/PointPubSubTypes.h"
 #include "geometry_msgs/msg/PolygonPubSubTypes.h"
 #include "geometry_msgs/msg/QuaternionPubSubTypes.h"
+#include "geometry_msgs/msg/TwistPubSubTypes.h"
 #include "geometry_msgs/msg/Vector3PubSubTypes.h"
 #include "hexapod_msgs/msg/GaitCommandPubSubTypes.h"
 #include "hexapod_msgs/msg/GaitStatePubSubTypes.h"
@@ -53,6 +54,7 @@ HEXAPOD_DDS_PUBSUB(hexapod_msgs::msg, GaitCommand)
 HEXAPOD_DDS_PUBSUB(hexapod_msgs::msg, GaitState)
 HEXAPOD_DDS_PUBSUB(hexapod_msgs::msg, SimTruth)
 HEXAPOD_DDS_PUBSUB(std_msgs::msg, String)
+HEXAPOD_DDS_PUBSUB(geometry_msgs::msg, Twist)
 HEXAPOD_DDS_PUBSUB(tf2_msgs::msg, TFMessage)
 HEXAPOD_DDS_PUBSUB(visualization_msgs::msg, MarkerArray)
 #undef HEXAPOD_DDS_PUBSUB

@@ -34,6 +34,8 @@ void fill_stability(const Stability& s, const builtin_interfaces::msg::Time& sta
 // WALK leases (GaitCommand.lease_duration), s: 0 on the wire means kDefaultWalkLease.
 inline constexpr double kDefaultWalkLease = 60.0;
 inline constexpr double kMaxWalkLease = 3600.0;
+// cmd_vel: a Twist walks for this long (s, robot clock) unless another renews it.
+inline constexpr double kCmdVelTimeout = 0.5;
 
 struct GaitRequest {
   GaitCommandType type = GaitCommandType::kStand;

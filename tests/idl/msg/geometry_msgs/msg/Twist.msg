@@ -1,0 +1,4 @@
+# Fields as in ROS 2 common_interfaces (rolling); comments abridged.
+# Velocity in free space broken into its linear and angular parts.
+Vector3  linear
+Vector3  angular
