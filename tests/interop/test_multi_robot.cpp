@@ -154,9 +154,18 @@ TEST(MultiRobot, EachControlCommandsOnlyItsOwnGatewayAndEachMonitorSeesOnlyItsRo
   auto j1 = last_json(monitor1.stdout_text()), j2 = last_json(monitor2.stdout_text());
   EXPECT_EQ(j1["namespace"], "robot1");
   EXPECT_EQ(j2["namespace"], "robot2");
-  EXPECT_NE(std::string(j1["gait"]["phase"]).find("step"), std::string::npos);
-  EXPECT_NE(j1["gait"]["phase"], "step1-stand");
-  EXPECT_EQ(j2["gait"]["phase"], "step1-stand");
+  // robot1's monitor saw robot1 walk: its cycles, and at the end either a walking step or, on a
+  // machine loaded by parallel tests, the documented hold of a starved loop. Seen once in about 20
+  // runs beside other process tests under -j2: robot1's gateway published at 30 Hz in that window
+  // (its monitor's count), so its control held on the 3.5-period deadline, as it must; the
+  // isolation this test is about held. robot2's monitor saw robot2 stand, never walk.
+  const std::string phase1 = j1["gait"]["phase"];
+  EXPECT_GT(j1["gait"]["cycles"].get<int>(), 0) << j1.dump();
+  EXPECT_TRUE((phase1.find("step") != std::string::npos && phase1 != "step1-stand") ||
+              (phase1 == "hold" && std::string(j1["gait"]["fault_reason"]).find("missed their deadline") != std::string::npos))
+      << j1.dump();
+  EXPECT_EQ(j2["gait"]["phase"], "step1-stand") << j2.dump();
+  EXPECT_EQ(j2["gait"]["cycles"].get<int>(), 0) << j2.dump();
   for (auto* j : {&j1, &j2}) {
     for (const char* topic : {"joint_states", "imu", "joint_commands", "stability", "gait_state"}) {
       EXPECT_EQ((*j)["topics"][topic]["matched"], 1) << (*j)["namespace"] << " " << topic;  // its own robot's writer only
