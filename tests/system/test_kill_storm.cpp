@@ -90,6 +90,10 @@ class KillStorm : public RobotFixture {
     safe_timeout_ = std::to_string(kSafeTimeoutS);
     RobotFixture::SetUp();
     standing_pose(model_, stand_);
+    make_readers();
+  }
+
+  void make_readers() {
     gait_ = std::make_unique<dds::Reader<hexapod_msgs::msg::GaitState>>(
         ctx_->create_reader<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.reader));
     stability_ = std::make_unique<dds::Reader<hexapod_msgs::msg::StabilityState>>(
@@ -122,6 +126,21 @@ class KillStorm : public RobotFixture {
     for (Child* c : {gateway_.get(), control_.get()}) c->wait(std::chrono::seconds(5));
     gateway_.reset();
     control_.reset();
+    // The test's own participant too: it lived through the kills, and over shared memory the
+    // stale state is as likely its own (seen once in a full suite run: it got no joint command
+    // of the fresh pair for 15 s, while the services' defect is the one docs/topics-and-qos.md
+    // states). A fresh observer is what a fresh pair is judged by.
+    gait_.reset();
+    stability_.reset();
+    commands_.reset();
+    states_.reset();
+    gait_writer_.reset();
+    verdicts_.reset();
+    dds::ContextOptions o;
+    o.qos_file = HEXAPOD_DEFAULT_QOS_FILE;
+    o.participant_profile = profile_;
+    ctx_ = std::make_unique<dds::Context>(o);
+    make_readers();
     start_gateway();
     start_control();
     if (recover(true)) {
