@@ -23,10 +23,11 @@ RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELW
       -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" -DHEXAPOD_WERROR=ON -DHEXAPOD_BUILD_BENCH=OFF \
       -DHEXAPOD_UNIT_TESTS_ONLY=ON \
  && cmake --build build -j"$(nproc)" --target hexapod_gateway hexapod_control hexapod_cmd hexapod_monitor \
+      hexapod_state_publisher \
       test_core test_fuzzy test_hw hexapod_servo_tests \
  && ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 300 \
  && strip build/src/apps/hexapod_gateway build/src/apps/hexapod_control build/src/apps/hexapod_cmd \
-      build/src/apps/hexapod_monitor
+      build/src/apps/hexapod_monitor build/src/apps/hexapod_state_publisher
 
 FROM debian:bookworm-slim
 ARG DEBIAN_FRONTEND=noninteractive
@@ -39,7 +40,8 @@ RUN apt-get update \
 RUN useradd --system --uid 10001 --user-group --groups dialout --no-create-home \
       --home-dir /opt/hexapod --shell /usr/sbin/nologin hexapod
 COPY --from=build /opt/hexapod/build/src/apps/hexapod_gateway /opt/hexapod/build/src/apps/hexapod_control \
-     /opt/hexapod/build/src/apps/hexapod_cmd /opt/hexapod/build/src/apps/hexapod_monitor /usr/local/bin/
+     /opt/hexapod/build/src/apps/hexapod_cmd /opt/hexapod/build/src/apps/hexapod_monitor \
+     /opt/hexapod/build/src/apps/hexapod_state_publisher /usr/local/bin/
 COPY qos/ /opt/hexapod/qos/
 COPY config/ /opt/hexapod/config/
 COPY docker/entrypoint.sh /usr/local/bin/hexapod-entrypoint

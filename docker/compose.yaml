@@ -9,7 +9,7 @@
 # root (or HEXAPOD_CERTS=DIR), and each service gets only its own directory of it, read-only:
 # its key and certificate, the two CA certificates, governance and its permissions. certs/ca/ (the
 # CA keys) is never mounted; keep it off the robot. The image's user (uid 10001) must be able to
-# read the key: `sudo chown -R 10001 certs/gateway certs/control certs/monitor`.
+# read the key: `sudo chown -R 10001 certs/gateway certs/control certs/monitor certs/state_publisher`.
 name: hexapod
 
 x-service: &service
@@ -62,6 +62,16 @@ services:
       - ../qos:/opt/hexapod/qos:ro
       - ../config:/opt/hexapod/config:ro
       - ${HEXAPOD_CERTS:-../certs}/control:/opt/hexapod/certs/control:ro
+  # URDF, /tf, /tf_static and the stability markers for RViz or Foxglove on another machine
+  # (docs/interop.md); reads only, under its own identity.
+  state-publisher:
+    <<: *service
+    profiles: [robot]
+    command: [state_publisher, --period-ms, "40", --secure, /opt/hexapod/certs]
+    volumes:
+      - ../qos:/opt/hexapod/qos:ro
+      - ../config:/opt/hexapod/config:ro
+      - ${HEXAPOD_CERTS:-../certs}/state_publisher:/opt/hexapod/certs/state_publisher:ro
 
   # --- the whole stack with the simulated robot (MuJoCo, real time, 50 Hz) ------------------------
   gateway-sim:
@@ -72,6 +82,10 @@ services:
     <<: *service
     profiles: [sim]
     command: [control, --controller, fuzzy]
+  state-publisher-sim:
+    <<: *service
+    profiles: [sim]
+    command: [state_publisher]
 
   # --- optional: a monitor that logs one JSON view of every topic every 5 s -----------------------
   # monitor: of the secured robot (the monitor identity: reads everything, publishes nothing)

@@ -1,7 +1,7 @@
 #!/bin/sh
 # Entrypoint of the hexapod-dds image: the first argument picks the service, the environment
 # gives the options every service shares, and arguments given after the service win over it.
-#   gateway|control|monitor|cmd [OPTIONS...]   runs hexapod_<service>
+#   gateway|control|monitor|cmd|state_publisher [OPTIONS...]   runs hexapod_<service>
 #   anything else                               runs as given (sh, hexapod_monitor --help, ...)
 # Environment: ROS_DOMAIN_ID (read by the services themselves), HEXAPOD_NAMESPACE, HEXAPOD_QOS_FILE,
 # HEXAPOD_PROFILE, HEXAPOD_ROBOT_FILE, HEXAPOD_FUZZY_FILE (control), HEXAPOD_LOG_LEVEL; unset or
@@ -9,7 +9,7 @@
 set -eu
 
 case "${1:-}" in
-  gateway | control | monitor | cmd) exe="hexapod_$1"; service="$1"; shift ;;
+  gateway | control | monitor | cmd | state_publisher) exe="hexapod_$1"; service="$1"; shift ;;
   "" | help | -h | --help)
     sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'
     exit 0 ;;

@@ -169,6 +169,7 @@ brun id | grep -q 'groups=.*(dialout)' || fail "the image's user is not in dialo
 missing="$(brun sh -c 'ldd /usr/local/bin/hexapod_* | grep "not found" || true')"
 [ -z "$missing" ] || fail "libraries missing in the image: $missing"
 brun hexapod_gateway --help > /dev/null || fail "hexapod_gateway does not start in the image"
+brun hexapod-entrypoint state_publisher --help > /dev/null || fail "hexapod_state_publisher does not start in the image"
 
 # --- 3. the services in the container, the tools on the host --------------------------------------
 phase "services up, topics seen"
