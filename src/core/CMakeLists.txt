@@ -1,6 +1,6 @@
 # The pure maths: Eigen, yaml-cpp and the project's own headers; no DDS, serial or MuJoCo.
 hexapod_library(hexapod_core AREA core
-  SOURCES model.cpp kinematics.cpp stability.cpp gait.cpp posture.cpp control_core.cpp paths.cpp
+  SOURCES model.cpp kinematics.cpp stability.cpp gait.cpp periodic_gait.cpp posture.cpp control_core.cpp paths.cpp
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp)
 # Where data files are found when the executable is not installed (paths.cpp).

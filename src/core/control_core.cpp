@@ -91,7 +91,8 @@ void ControlCore::solve_body_shift(JointVector& q_goal) {
 
 void ControlCore::tick(const JointVector& q_measured, double gamma, double beta, double dt,
                        JointVector& q_goal, Stability& out, bool attitude_known) {
-  compute_stability(model_, q_measured, gamma, beta, gait_.supporting_legs(), frames_, out);
+  out.supporting = gait_.supporting_legs();
+  compute_stability(model_, q_measured, gamma, beta, out.supporting, frames_, out);
   // Until the IMU has spoken the attitude is unknown, not level: nothing leaves the stance.
   if (!attitude_known) dt = 0.0;
   // The guard compares with the polygon the robot is about to stand on: set B's.
@@ -104,6 +105,15 @@ void ControlCore::tick(const JointVector& q_measured, double gamma, double beta,
     compute_stability(model_, q_measured, gamma, beta, b, frames_, b_only);
     e = b_only.e;
   }
+  // e's polygon: set B's while the guard waits (so the tripod's e is continuous through step 2),
+  // else the supporting legs'. When it changes (ripple, wave), e jumps without any motion.
+  std::array<bool, kLegs> e_polygon = out.supporting;
+  if (gait_.waiting_for_cog()) {
+    e_polygon.fill(false);
+    for (std::size_t i : model_.set_b) e_polygon[i] = true;
+  }
+  if (e_polygon != e_polygon_) posture_.restart_derivative();
+  e_polygon_ = e_polygon;
   posture_.update(e, dt, active && attitude_known);
   gait_.update(dt, attitude_known ? e.norm() : kUnknownError, feet_);
 

@@ -5,7 +5,7 @@ add_executable(test_core
   test_model.cpp
   test_kinematics.cpp
   test_stability.cpp
-  test_gait.cpp test_gait_twist.cpp
+  test_gait.cpp test_gait_twist.cpp test_gait_periodic.cpp
   test_posture.cpp
   test_control_core.cpp
 )

@@ -15,7 +15,7 @@ using hexapod::test::robot;
 const GaitParams kWalk{0.04, 0.03, 1.6};
 
 TEST(Gait, CommandsFollowTheStateMachine) {
-  TripodGait g(robot());
+  Gait g(robot());
   EXPECT_EQ(g.phase(), GaitPhase::kRelaxed);
   const CommandResult relaxed = g.command(GaitCommandType::kWalk, kWalk, false);
   EXPECT_FALSE(relaxed.accepted);
@@ -28,7 +28,7 @@ TEST(Gait, CommandsFollowTheStateMachine) {
 }
 
 TEST(Gait, WalkingRepeatsSteps234WithTheDocumentedDurations) {
-  TripodGait g(robot());
+  Gait g(robot());
   g.command(GaitCommandType::kStand, {}, false);
   g.command(GaitCommandType::kWalk, kWalk, false);
   FootTargets feet;
@@ -55,7 +55,7 @@ TEST(Gait, WalkingRepeatsSteps234WithTheDocumentedDurations) {
 }
 
 TEST(Gait, SwingAndSupportSetsPerStep) {
-  TripodGait g(robot());
+  Gait g(robot());
   g.command(GaitCommandType::kStand, {}, false);
   g.command(GaitCommandType::kWalk, kWalk, false);
   FootTargets feet;
@@ -80,7 +80,7 @@ TEST(Gait, SwingAndSupportSetsPerStep) {
 }
 
 TEST(Gait, StanceFeetMoveBackwardsSoTheBodyMovesForward) {
-  TripodGait g(robot());
+  Gait g(robot());
   g.command(GaitCommandType::kStand, {}, false);
   g.command(GaitCommandType::kWalk, kWalk, false);
   FootTargets feet;
@@ -92,7 +92,7 @@ TEST(Gait, StanceFeetMoveBackwardsSoTheBodyMovesForward) {
 }
 
 TEST(Gait, StopReturnsToStandFromStep2) {
-  TripodGait g(robot());
+  Gait g(robot());
   g.command(GaitCommandType::kStand, {}, false);
   g.command(GaitCommandType::kWalk, kWalk, false);
   FootTargets feet;
@@ -105,7 +105,7 @@ TEST(Gait, StopReturnsToStandFromStep2) {
 }
 
 TEST(Gait, BadWalkParametersAreRejectedWithAReason) {
-  TripodGait g(robot());
+  Gait g(robot());
   g.command(GaitCommandType::kStand, {}, false);
   struct Case { GaitParams p; const char* expect; Refusal kind; };
   const Case cases[] = {
@@ -127,7 +127,7 @@ TEST(Gait, BadWalkParametersAreRejectedWithAReason) {
 }
 
 TEST(Gait, Step2GuardWaitsForTheCogThenTimesOut) {
-  TripodGait g(robot());
+  Gait g(robot());
   g.command(GaitCommandType::kStand, {}, false);
   g.command(GaitCommandType::kWalk, kWalk, true);
   FootTargets feet;

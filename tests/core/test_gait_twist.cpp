@@ -26,7 +26,7 @@ GaitParams velocity(double vx, double vy, double yaw_rate, double period = 1.6) 
 // The body's pose after fraction lambda of a stroke, applied to a point of the body frame.
 Vec3 in_world(const Stroke& xi, double lambda, const Vec3& p_body) { return foot_on_stroke(xi, p_body, lambda); }
 
-void walk_to(TripodGait& g, GaitPhase phase, FootTargets& feet) {
+void walk_to(Gait& g, GaitPhase phase, FootTargets& feet) {
   for (int k = 0; k < 20000 && g.phase() != phase; ++k) g.update(0.001, 0.0, feet);
   ASSERT_EQ(g.phase(), phase);
 }
@@ -38,7 +38,7 @@ TEST(GaitTwist, SupportFeetDoNotSlideUnderAnyTwist) {
   std::uniform_real_distribution<double> v(-0.03, 0.03), w(-0.25, 0.25);
   int checked = 0;
   for (int n = 0; n < 40; ++n) {
-    TripodGait g(robot());
+    Gait g(robot());
     g.command(GaitCommandType::kStand, {}, false);
     const GaitParams p = velocity(v(rng), v(rng), w(rng));
     if (!g.command(GaitCommandType::kWalk, p, false).accepted) continue;  // out of the workspace: refused, fine
@@ -67,7 +67,7 @@ TEST(GaitTwist, SupportFeetDoNotSlideUnderAnyTwist) {
 TEST(GaitTwist, ThePapersStraightWalkIsTheForwardTwist) {
   const GaitParams paper{0.04, 0.03, 1.6};
   const GaitParams twist = velocity(1.5 * 0.04 / 1.6, 0.0, 0.0);  // 1.5 strokes per period
-  TripodGait a(robot()), b(robot());
+  Gait a(robot()), b(robot());
   for (auto* g : {&a, &b}) g->command(GaitCommandType::kStand, {}, false);
   ASSERT_TRUE(a.command(GaitCommandType::kWalk, paper, false).accepted);
   ASSERT_TRUE(b.command(GaitCommandType::kWalk, twist, false).accepted);
@@ -105,7 +105,7 @@ TEST(GaitTwist, TurningOnTheSpotKeepsEveryFootOnItsCircle) {
 // A walk renewed with another twist changes the stroke at the next step 2, where every foot is
 // at u = 0: no foot jumps.
 TEST(GaitTwist, ANewTwistWhileWalkingMovesNoFootAtOnce) {
-  TripodGait g(robot());
+  Gait g(robot());
   g.command(GaitCommandType::kStand, {}, false);
   ASSERT_TRUE(g.command(GaitCommandType::kWalk, velocity(0.03, 0.0, 0.0), false).accepted);
   FootTargets feet, before;
@@ -123,7 +123,7 @@ TEST(GaitTwist, ANewTwistWhileWalkingMovesNoFootAtOnce) {
 }
 
 TEST(GaitTwist, ATwistTheLegsCannotFollowIsRefusedWithTheLeg) {
-  TripodGait g(robot());
+  Gait g(robot());
   g.command(GaitCommandType::kStand, {}, false);
   const CommandResult r = g.command(GaitCommandType::kWalk, velocity(0.0, 0.0, 3.0), false);
   EXPECT_FALSE(r.accepted);

@@ -27,6 +27,7 @@ struct Stability {
   bool statically_stable = false;   // S_m > 0
   GaitPhase phase = GaitPhase::kRelaxed;
   SupportSet support = SupportSet::kNone;
+  std::array<bool, kLegs> supporting{};  // the legs of the polygon
   ControllerMode controller = ControllerMode::kNone;
 };
 
@@ -51,7 +52,7 @@ class ControlCore {
   void tick(const JointVector& q_measured, double gamma, double beta, double dt,
             JointVector& q_goal, Stability& out, bool attitude_known = true);
 
-  const TripodGait& gait() const { return gait_; }
+  const Gait& gait() const { return gait_; }
   const PostureController& posture() const { return posture_; }
   std::uint64_t ik_failures() const { return ik_failures_; }
   std::uint64_t shift_limited() const { return shift_limited_; }  // ticks the body shift hit the workspace
@@ -62,11 +63,12 @@ class ControlCore {
   void solve_body_shift(JointVector& q_goal);
 
   const RobotModel& model_;
-  TripodGait gait_;
+  Gait gait_;
   PostureController posture_;
   RobotFrames frames_;
   FootTargets feet_;
   JointVector q_last_{};
+  std::array<bool, kLegs> e_polygon_{};  // the legs of the polygon e was measured against last tick
   std::uint64_t ik_failures_ = 0;
   std::uint64_t shift_limited_ = 0;
 };

@@ -18,6 +18,10 @@
 // is xi = (0, L, 0); a velocity command gives xi = twist * T / 1.5 (the body moves 1.5 strokes
 // per period: 1 in step 3, 1/2 in step 4), so the mean body velocity is the commanded one. A new
 // stroke takes effect at the start of step 2, where every foot is at u = 0, whatever the stroke.
+//
+// Ripple and wave (periodic_gait.hpp) share the commands, checks and faults. Their phases are
+// stepping in, walking and stepping out; a new stroke takes effect at a cycle start. A walk in
+// another gait goes through step 1 (stand), the one state every gait shares.
 #pragma once
 
 #include <array>
@@ -25,12 +29,17 @@
 
 #include "hexapod/core/kinematics.hpp"
 #include "hexapod/core/model.hpp"
+#include "hexapod/core/periodic_gait.hpp"
+#include "hexapod/core/stroke.hpp"
 
 namespace hexapod {
 
-enum class GaitPhase : std::uint8_t { kRelaxed = 0, kStand = 1, kStep2 = 2, kStep3 = 3, kStep4 = 4, kHold = 5 };
+enum class GaitPhase : std::uint8_t {
+  kRelaxed = 0, kStand = 1, kStep2 = 2, kStep3 = 3, kStep4 = 4, kHold = 5,  // the tripod's (and all gaits')
+  kStepIn = 6, kWalk = 7, kStepOut = 8,                                    // ripple and wave
+};
 enum class GaitCommandType : std::uint8_t { kStand = 0, kWalk = 1, kStop = 2, kRelax = 3 };
-enum class SupportSet : std::uint8_t { kAll = 0, kSetA = 1, kSetB = 2, kNone = 3 };
+enum class SupportSet : std::uint8_t { kAll = 0, kSetA = 1, kSetB = 2, kNone = 3, kByLeg = 4 };  // kByLeg: see supporting_legs()
 
 const char* to_string(GaitPhase p);
 const char* to_string(GaitCommandType c);
@@ -48,15 +57,16 @@ struct GaitParams {
   double period = 0.0;       // s
   bool by_velocity = false;  // walk at `twist` instead of step_length straight ahead
   BodyTwist twist;
+  GaitKind gait = GaitKind::kTripod;
 };
 
-// The stroke of a walk: the body's planar motion (m, m, rad) in {0} over one stroke.
-struct Stroke {
-  double dx = 0.0, dy = 0.0, dpsi = 0.0;
-};
+// Strokes the body moves per period: 1.5 in the tripod (1 in step 3, 1/2 in step 4), 1 / beta in
+// a periodic gait.
+double strokes_per_period(GaitKind g);
+// The stroke of a walk: (0, step_length, 0), or the twist times the time of a stroke.
 Stroke stroke_of(const GaitParams& p);
-// Where a foot with neutral position p_n is at stroke fraction u: exp(u xi) p_n (z unchanged).
-Vec3 foot_on_stroke(const Stroke& xi, const Vec3& p_n, double u);
+// How far the body moves in one cycle of the paper's straight walk, m.
+inline double advance_per_cycle(const GaitParams& p) { return strokes_per_period(p.gait) * p.step_length; }
 
 // Bounds a walk command must respect (beyond the leg workspace, checked with the IK).
 inline constexpr double kMaxPeriod = 30.0;      // s
@@ -68,6 +78,7 @@ enum class Refusal : std::uint8_t {
   kNone,
   kUnknownCommand,
   kUnknownController,
+  kUnknownGait,
   kLease,           // lease_duration out of range
   kNotFinite,       // walk parameters NaN or infinite
   kPeriod,
@@ -91,9 +102,9 @@ struct CommandResult {
 
 using FootTargets = std::array<Vec3, kLegs>;  // in {0}
 
-class TripodGait {
+class Gait {
  public:
-  explicit TripodGait(const RobotModel& model);
+  explicit Gait(const RobotModel& model);
 
   // Validates and applies a command. Walk parameters are checked for finiteness, bounds and
   // the IK of the extreme foot positions of every leg.
@@ -110,13 +121,21 @@ class TripodGait {
   bool waiting_for_cog() const { return phase_ == GaitPhase::kStep2 && guard_waiting_; }
   SupportSet support() const;
   std::array<bool, kLegs> supporting_legs() const;
-  bool controller_active() const { return phase_ == GaitPhase::kStep2 || phase_ == GaitPhase::kStep4; }
-  std::uint32_t cycles() const { return cycles_; }
+  // Tripod: steps 2 and 4 (the paper's). Ripple and wave: whenever they are in motion.
+  bool controller_active() const;
+  bool walking() const;  // in a gait's motion: steps 2-4, stepping in, walking or stepping out
+  std::uint32_t cycles() const;
+  GaitKind kind() const { return params_.gait; }
   const char* fault_reason() const { return fault_reason_; }  // nullptr when no fault
   const GaitParams& params() const { return params_; }
   double phase_time() const { return t_; }
 
  private:
+  bool periodic() const { return params_.gait != GaitKind::kTripod; }
+  PeriodicGait& moving() { return params_.gait == GaitKind::kWave ? wave_ : ripple_; }
+  const PeriodicGait& moving() const { return params_.gait == GaitKind::kWave ? wave_ : ripple_; }
+  void start_walk();
+  void update_periodic(double dt, FootTargets& feet);
   double duration(GaitPhase p) const;
   void enter(GaitPhase p);
   void foot(std::size_t leg, double u, double lift, FootTargets& feet) const;
@@ -127,6 +146,8 @@ class TripodGait {
   Stroke stroke_;           // of params_
   GaitParams pending_;      // a walk's new parameters, taken at the start of step 2
   bool has_pending_ = false;
+  GaitParams switch_to_;    // a walk in another gait, started once this one has stopped
+  bool switching_ = false;
   bool guard_enabled_ = false;
   bool guard_waiting_ = false;
   bool stop_requested_ = false;
@@ -134,6 +155,7 @@ class TripodGait {
   double guard_t_ = 0.0;  // time spent waiting for the COG (s)
   std::uint32_t cycles_ = 0;
   std::array<double, kLegs> s_{};  // last stroke fraction u of each foot
+  PeriodicGait ripple_, wave_;
   const char* fault_reason_ = nullptr;
 };
 

@@ -58,6 +58,9 @@ class PostureController {
   void set_mode(ControllerMode mode) { mode_ = mode; }
   // Scales theta_c back (0..1) when the legs cannot realise all of it: no wind-up.
   void limit(double scale) { theta_c_ *= scale; }
+  // The polygon e refers to has changed: its centroid jumped, the body did not move, so the next
+  // derivative starts afresh instead of differentiating the jump.
+  void restart_derivative() { have_prev_ = false; }
   void set_max_compensation(double rad) { options_.max_compensation = rad; }
   void set_law(PostureLaw law) { options_.law = law; }
 
