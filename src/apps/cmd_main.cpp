@@ -20,20 +20,24 @@ int main(int argc, char** argv) {
                "only when GaitState reports it accepted; otherwise prints the reason and exits non-zero."};
   CommonOptions common;
   common.identity = "operator";  // --secure: the identity that may send gait commands
-  std::string command, controller = "fuzzy";
+  std::string command, controller = "fuzzy", gait = "tripod";
   double step_length = 0.0, step_height = 0.0, period = 0.0, timeout = 5.0, lease = 0.0;
   double vx = 0.0, vy = 0.0, yaw_rate = 0.0;
   app.add_option("command", command, "stand | walk | stop | relax")->required()->check(CLI::IsMember({"stand", "walk", "stop", "relax"}));
   add_common_options(app, common);
   auto* length_opt = app.add_option("--step-length", step_length, "walk: stride per step, m [default: the robot description's]");
   auto* height_opt = app.add_option("--step-height", step_height, "walk: foot lift, m [default: the robot description's]");
-  auto* period_opt = app.add_option("--gait-period", period, "walk: one gait cycle (steps 2, 3, 4), s [default: the robot description's]");
+  auto* period_opt = app.add_option("--gait-period", period, "walk: one gait cycle (the tripod's steps 2, 3, 4), s [default: the "
+                                    "robot description's]");
   app.add_option("--for", lease, "walk: seconds the walk lasts unless renewed by another walk; 0: the control service's "
                  "default, 60 s (a walk never lasts forever)")->capture_default_str()->check(CLI::Range(0.0, 3600.0));
   auto* vx_opt = app.add_option("--vx", vx, "walk: body velocity forward, m/s (base_link x); any of --vx --vy --yaw-rate walks "
                                           "by velocity instead of --step-length straight ahead");
   auto* vy_opt = app.add_option("--vy", vy, "walk: body velocity to the left, m/s (base_link y)");
   auto* yaw_opt = app.add_option("--yaw-rate", yaw_rate, "walk: turn rate, rad/s, counter-clockwise seen from above");
+  app.add_option("--gait", gait, "walk: tripod (the paper's, 3 feet down) | ripple (4) | wave (5); another gait than the "
+                 "one walking starts once the robot has stopped and stood")->capture_default_str()
+      ->check(CLI::IsMember({"tripod", "ripple", "wave"}));
   app.add_option("--controller", controller, "none | linear-small | linear-large | fuzzy")->capture_default_str()
       ->check(CLI::IsMember({"none", "linear-small", "linear-large", "fuzzy"}));
   app.add_option("--timeout", timeout, "Seconds to wait for the verdict")->capture_default_str()->check(CLI::Range(0.1, 600.0));
@@ -88,7 +92,9 @@ int main(int argc, char** argv) {
       msg.linear_y(vy);
       msg.angular_z(yaw_rate);
     }
-    msg.gait(hexapod_msgs::msg::GaitCommand_Constants::GAIT_TRIPOD);
+    msg.gait(gait == "ripple" ? hexapod_msgs::msg::GaitCommand_Constants::GAIT_RIPPLE
+             : gait == "wave" ? hexapod_msgs::msg::GaitCommand_Constants::GAIT_WAVE
+                              : hexapod_msgs::msg::GaitCommand_Constants::GAIT_TRIPOD);
     writer.write(msg);
     hexapod_msgs::msg::GaitState state;
     while (std::chrono::steady_clock::now() < deadline) {

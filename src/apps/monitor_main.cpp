@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   namespace dds = hexapod::dds;
   CLI::App app{"hexapod_monitor: live view of a robot's topics (rates, deadline misses, stability margin, gait\n"
                "phase, attitude, faults). Keys with --teleop: w walk, e/x forward/back, a/d turn, z/c sideways\n"
-               "(by velocity), s stop, t stand, r relax,\n"
+               "(by velocity), g next gait (tripod, ripple, wave), s stop, t stand, r relax,\n"
                "0 none / 1 linear-small / 2 linear-large / 3 fuzzy (next walk), q quit."};
   CommonOptions common;
   common.identity = "monitor";  // subscribes only; --teleop needs --identity operator
@@ -155,6 +155,7 @@ int main(int argc, char** argv) {
     std::vector<dds::Sample<hexapod_msgs::msg::GaitState>> gait_s;
     std::vector<dds::Sample<diagnostic_msgs::msg::DiagnosticArray>> diag_s;
     std::uint8_t teleop_controller = 3;
+    std::uint8_t teleop_gait = hexapod_msgs::msg::GaitCommand_Constants::GAIT_TRIPOD;
     bool teleop_walking = false;  // the last key was a walk key: the walk's lease is renewed
     // The walk the keys ask for: w the paper's step straight ahead; a/d turn on the spot, z/c step
     // sideways, e/x walk forward/back by velocity (m/s, rad/s in base_link).
@@ -189,7 +190,7 @@ int main(int argc, char** argv) {
       }
       for (const auto& s : stab_s) {
         if (rec != nullptr) record(rec, s.data, dds::sequence_number(s.info));
-        if (s.data.phase() >= 2 && s.data.phase() <= 4) st.min_margin = std::min(st.min_margin, s.data.stability_margin());
+        if ((s.data.phase() >= 2 && s.data.phase() <= 4) || (s.data.phase() >= 6 && s.data.phase() <= 8)) st.min_margin = std::min(st.min_margin, s.data.stability_margin());
       }
       if (!stab_s.empty()) {
         st.last_stability = stab_s.back().data;
@@ -223,6 +224,7 @@ int main(int argc, char** argv) {
         if (k == 's') command = 2;
         if (k == 'r') command = 3;
         if (k >= '0' && k <= '3') teleop_controller = static_cast<std::uint8_t>(k - '0');
+        if (k == 'g') teleop_gait = static_cast<std::uint8_t>((teleop_gait + 1) % 3);  // for the next walk key
         // Teleop's walk is a lease renewed while the monitor runs: a monitor that dies or loses
         // the link stops the robot within kTeleopLease and the gait's next safe phase.
         const auto now_key = std::chrono::steady_clock::now();
@@ -243,6 +245,7 @@ int main(int argc, char** argv) {
           c.linear_x(teleop_vx);
           c.linear_y(teleop_vy);
           c.angular_z(teleop_wz);
+          c.gait(teleop_gait);
           teleop_writer->write(c);
         }
       }
@@ -266,8 +269,8 @@ int main(int argc, char** argv) {
         } else {
           std::printf("\033[H\033[2J%s", st.render().c_str());
           if (teleop) {
-            std::printf("\nkeys: w walk  e/x forward/back  a/d turn  z/c sideways  s stop  t stand  r relax  0-3 controller (%s)  q quit\n",
-                        controller_name(teleop_controller));
+            std::printf("\nkeys: w walk  e/x forward/back  a/d turn  z/c sideways  g gait (%s)  s stop  t stand  r relax  "
+                        "0-3 controller (%s)  q quit\n", gait_name(teleop_gait), controller_name(teleop_controller));
             if (teleop_motion == hexapod_msgs::msg::GaitCommand_Constants::MOTION_VELOCITY)
               std::printf("teleop velocity: %+.3f m/s forward, %+.3f m/s left, %+.2f rad/s\n", teleop_vx, teleop_vy, teleop_wz);
           }

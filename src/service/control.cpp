@@ -138,6 +138,7 @@ void ControlService::Impl::publish_gait_state() {
   gait.header().stamp(dds::ros_now());
   gait.phase(static_cast<std::uint8_t>(core.gait().phase()));
   gait.cycle_count(core.gait().cycles());
+  gait.gait(static_cast<std::uint8_t>(core.gait().kind()));
   gait.controller(static_cast<std::uint8_t>(core.posture().mode()));
   gait.last_command_id(last_command_id);
   gait.last_command_accepted(last_accepted);
@@ -206,7 +207,7 @@ std::string ControlService::Impl::apply(const GaitRequest& req, Refusal& kind) {
 // cmd_vel (geometry_msgs/Twist, as teleop_twist_keyboard, a joystick node or Nav2 send it): each
 // Twist walks at its velocity on a lease of kCmdVelTimeout, so a sender that falls silent stops
 // the robot at the next safe phase; a zero Twist stops it. Step height and period are the robot
-// description's, the controller the one running. Refusals are counted and logged, not answered.
+// description's, the controller and the gait the ones of the last walk. Refusals are counted and logged, not answered.
 void ControlService::Impl::handle_cmd_vel() {
   if (!twist_reader.take_latest(twist)) return;
   ++twists_received;
@@ -218,6 +219,7 @@ void ControlService::Impl::handle_cmd_vel() {
   req.params = {model.gait.step_length, model.gait.step_height, model.gait.period};
   req.params.by_velocity = true;
   req.params.twist = {l.x(), l.y(), a.z()};
+  req.params.gait = core.gait().kind();  // the gait of the last walk (tripod at first)
   req.controller = core.posture().mode();
   req.lease = kCmdVelTimeout;
   Refusal kind = Refusal::kNone;

@@ -106,6 +106,9 @@ void fill_stability(const Stability& s, const builtin_interfaces::msg::Time& sta
   msg.theta_c_y(s.theta_c.y());
   msg.phase(static_cast<std::uint8_t>(s.phase));
   msg.supporting_set(static_cast<std::uint8_t>(s.support));
+  std::uint8_t legs = 0;
+  for (std::size_t i = 0; i < kLegs; ++i) legs = static_cast<std::uint8_t>(legs | (s.supporting[i] ? 1u << i : 0u));
+  msg.supporting_legs(legs);
   msg.controller(static_cast<std::uint8_t>(s.controller));
   msg.statically_stable(s.statically_stable);
 }
@@ -130,11 +133,13 @@ std::string decode_gait_command(const hexapod_msgs::msg::GaitCommand& msg, GaitR
   k = Refusal::kUnknownCommand;
   if (msg.motion() > hexapod_msgs::msg::GaitCommand_Constants::MOTION_VELOCITY)
     return "unknown motion " + std::to_string(msg.motion()) + " (MOTION_STEP 0, MOTION_VELOCITY 1)";
-  if (msg.gait() != hexapod_msgs::msg::GaitCommand_Constants::GAIT_TRIPOD)
-    return "unknown gait " + std::to_string(msg.gait()) + " (GAIT_TRIPOD 0)";
+  k = Refusal::kUnknownGait;
+  if (msg.gait() > hexapod_msgs::msg::GaitCommand_Constants::GAIT_WAVE)
+    return "unknown gait " + std::to_string(msg.gait()) + " (GAIT_TRIPOD 0, GAIT_RIPPLE 1, GAIT_WAVE 2)";
   out.params = {msg.step_length(), msg.step_height(), msg.period()};
   out.params.by_velocity = msg.motion() == hexapod_msgs::msg::GaitCommand_Constants::MOTION_VELOCITY;
   out.params.twist = {msg.linear_x(), msg.linear_y(), msg.angular_z()};
+  out.params.gait = static_cast<GaitKind>(msg.gait());
   k = Refusal::kNone;
   return {};
 }

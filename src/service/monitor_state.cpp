@@ -9,8 +9,14 @@
 namespace hexapod::service {
 
 const char* phase_name(std::uint8_t phase) {
-  static const char* names[] = {"relaxed", "step1-stand", "step2", "step3", "step4", "hold"};
-  return phase < 6 ? names[phase] : "unknown";
+  static const char* names[] = {"relaxed", "step1-stand", "step2", "step3", "step4", "hold",
+                                "stepping-in", "walking", "stepping-out"};
+  return phase < 9 ? names[phase] : "unknown";
+}
+
+const char* gait_name(std::uint8_t g) {
+  static const char* names[] = {"tripod", "ripple", "wave"};
+  return g < 3 ? names[g] : "unknown";
 }
 
 const char* controller_name(std::uint8_t c) {
@@ -75,7 +81,7 @@ nlohmann::json MonitorState::to_json() const {
   }
   if (have_gait) {
     const auto& g = last_gait;
-    j["gait"] = {{"phase", phase_name(g.phase())}, {"cycles", g.cycle_count()}, {"controller", controller_name(g.controller())},
+    j["gait"] = {{"phase", phase_name(g.phase())}, {"gait", gait_name(g.gait())}, {"cycles", g.cycle_count()}, {"controller", controller_name(g.controller())},
                  {"last_command_id", g.last_command_id()}, {"last_command_accepted", g.last_command_accepted()},
                  {"reason", g.reason()}, {"fault", g.fault()}, {"fault_reason", g.fault_reason()}};
   }
@@ -99,7 +105,8 @@ std::string MonitorState::render() const {
   out += "\n";
   if (have_gait) {
     const auto& g = last_gait;
-    std::snprintf(line, sizeof line, "gait      %s, %u cycles, controller %s\n", phase_name(g.phase()), g.cycle_count(), controller_name(g.controller()));
+    std::snprintf(line, sizeof line, "gait      %s %s, %u cycles, controller %s\n", gait_name(g.gait()), phase_name(g.phase()),
+                  g.cycle_count(), controller_name(g.controller()));
     out += line;
     std::snprintf(line, sizeof line, "command   #%u %s%s%s\n", g.last_command_id(), g.last_command_accepted() ? "accepted" : "rejected",
                   g.reason().empty() ? "" : ": ", g.reason().c_str());

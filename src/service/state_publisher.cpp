@@ -93,7 +93,7 @@ struct StatePublisher::Impl {
   void publish_markers() {
     double ground = std::nan("");
     if (have_js && attitude_fresh() && std::abs(seconds(stability.header().stamp()) - js_stamp) <= kMissedPeriods * period)
-      ground = support_height(model, q, gamma, beta, stability.supporting_set());
+      ground = support_height(model, q, gamma, beta, stability.supporting_legs());
     fill_stability_markers(stability, tree.frame("G"), ground, markers);
     if (markers_writer.write(markers)) ++markers_published;
   }

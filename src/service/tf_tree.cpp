@@ -122,15 +122,12 @@ std::size_t TfTree::fill_dynamic(const JointVector& q, bool attitude_valid, doub
   return n;
 }
 
-double support_height(const RobotModel& model, const JointVector& q, double gamma, double beta, std::uint8_t supporting_set) {
+double support_height(const RobotModel& model, const JointVector& q, double gamma, double beta, std::uint8_t supporting_legs) {
   const Mat3 R_p = rotation_Rp(gamma, beta, 0.0);
   double sum = 0.0;
   int n = 0;
   for (std::size_t leg = 0; leg < kLegs; ++leg) {
-    const bool a = model.in_set_a(leg);
-    const bool supports = supporting_set == support::BOTH || (supporting_set == support::SET_A && a) ||
-                          (supporting_set == support::SET_B && !a);
-    if (!supports) continue;
+    if ((supporting_legs & (1u << leg)) == 0) continue;
     sum += (R_p * foot_position(model.legs[leg], leg_angles(q, leg))).z();
     ++n;
   }

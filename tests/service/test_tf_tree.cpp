@@ -125,9 +125,9 @@ TEST(FramePrefix, IsTheNamespaceWithASlash) {
 
 TEST_F(TfTreeTest, SupportHeightIsTheSupportingFeetsMeanHeightInG) {
   const double z0 = neutral_foot(test::robot(), 0).z();
-  EXPECT_NEAR(support_height(test::robot(), q_, 0.0, 0.0, support::BOTH), z0, 1e-9);
-  EXPECT_NEAR(support_height(test::robot(), q_, 0.0, 0.0, support::SET_A), z0, 1e-9);
-  EXPECT_TRUE(std::isnan(support_height(test::robot(), q_, 0.0, 0.0, support::NO_SUPPORT)));
+  EXPECT_NEAR(support_height(test::robot(), q_, 0.0, 0.0, 0x3f), z0, 1e-9);        // all six legs
+  EXPECT_NEAR(support_height(test::robot(), q_, 0.0, 0.0, 0x3f & ~0x12), z0, 1e-9);  // ripple: two in the air
+  EXPECT_TRUE(std::isnan(support_height(test::robot(), q_, 0.0, 0.0, 0)));
 }
 
 hexapod_msgs::msg::StabilityState stable_state() {

@@ -1,9 +1,10 @@
 // Walking in any direction through the real services: the simulated robot (MuJoCo, lockstep so a
 // loaded machine stalls the simulation, not the data) turns through 90 degrees on the spot, walks
-// a sideways metre and follows a curve up 18 degrees, each commanded as a body velocity
-// (GaitCommand MOTION_VELOCITY, hexapod_cmd walk --vx --vy --yaw-rate), with the stability margin
-// positive while walking; and cmd_vel (geometry_msgs/Twist) walks the robot and stops it 0.5 s
-// after the last Twist. Measured rates are recorded as test properties (docs/figures.md).
+// a sideways metre, and follows a curve on flat ground and up 18 degrees, in each gait (tripod,
+// ripple, wave), each commanded as a body velocity (GaitCommand MOTION_VELOCITY, hexapod_cmd walk
+// --vx --vy --yaw-rate --gait), with the stability margin positive while walking; and cmd_vel
+// (geometry_msgs/Twist) walks the robot and stops it 0.5 s after the last Twist. Measured rates
+// are recorded as test properties and printed (the README's table).
 #include <cmath>
 #include <string>
 
@@ -16,8 +17,9 @@ namespace {
 
 constexpr double kPeriod = 1.6;  // s, the robot description's gait period, which hexapod_cmd sends
 
-// The mean body velocity is commanded over whole gait cycles (the body stands still in step 2 and
-// moves 1.5 strokes per cycle): what the walk should have done is cycles * period * velocity.
+// The mean body velocity is commanded over whole gait cycles (the tripod's body stands still in
+// step 2; ripple and wave step in and out with the body still): what the walk should have done is
+// cycles * period * velocity.
 struct Walked {
   double yaw = 0.0;            // rad, unwrapped
   Eigen::Vector3d moved;       // m, in the body frame {0} at the start (X right, Y forward)
@@ -82,7 +84,7 @@ class OmniWalk : public RobotFixture {
       states.clear();
       stability.take_all(states);
       for (const auto& s : states) {
-        const bool stepping = s.data.phase() >= 2 && s.data.phase() <= 4;
+        const bool stepping = (s.data.phase() >= 2 && s.data.phase() <= 4) || (s.data.phase() >= 6 && s.data.phase() <= 8);
         if (stepping && !w.stood_again) walking = true;
         if (stepping && s.data.supporting_set() != hexapod_msgs::msg::StabilityState_Constants::NO_SUPPORT)
           w.min_margin = std::min(w.min_margin, s.data.stability_margin());
@@ -98,10 +100,24 @@ class OmniWalk : public RobotFixture {
   }
 };
 
-TEST_F(OmniWalk, TurnsThroughNinetyDegreesOnTheSpot) {
-  start_sim("0");
+class OmniGait : public OmniWalk, public ::testing::WithParamInterface<const char*> {
+ protected:
+  const char* gait() const { return GetParam(); }
+  // A walk's lease for `seconds` of motion: ripple and wave first step in for a period.
+  std::string lease(double seconds) const {
+    return std::to_string(seconds + (std::string(gait()) == "tripod" ? 0.0 : kPeriod));
+  }
+  void turn(const char* slope_deg);
+  void sideways(const char* slope_deg, double metres);
+  void curve(const char* slope_deg);
+};
+
+// On the slope the uphill direction turns with the robot: from ahead to the left. The lease is
+// for 126 deg: the tripod's step 2 guard waits on the slope, so fewer cycles fit in it.
+void OmniGait::turn(const char* slope_deg) {
+  start_sim(slope_deg);
   const double yaw_rate = 0.3;  // rad/s
-  const Walked w = walk({"--yaw-rate", "0.3", "--for", std::to_string(M_PI / 2 / yaw_rate)}, std::chrono::seconds(60));
+  const Walked w = walk({"--gait", gait(), "--yaw-rate", "0.3", "--for", lease(1.4 * M_PI / 2 / yaw_rate)}, std::chrono::seconds(60));
   ASSERT_TRUE(w.stood_again) << "never back in step 1";
   EXPECT_FALSE(w.fault);
   EXPECT_GE(w.yaw, M_PI / 2) << "turned " << w.yaw * 180 / M_PI << " deg";
@@ -113,20 +129,20 @@ TEST_F(OmniWalk, TurnsThroughNinetyDegreesOnTheSpot) {
   RecordProperty("yaw_ratio", std::to_string(ratio));
   RecordProperty("drift_m", std::to_string(std::hypot(w.moved.x(), w.moved.y())));
   RecordProperty("min_margin_mm", std::to_string(w.min_margin * 1000));
-  std::printf("turn on the spot: %.1f deg in %u cycles (%.1f s): %.3f rad/s, %.2f of the 0.3 commanded; drift %.3f m, "
-              "min margin %.1f mm\n", w.yaw * 180 / M_PI, w.cycles, w.cycles * kPeriod, w.yaw / (w.cycles * kPeriod), ratio,
+  std::printf("%s turn on the spot on %s deg: %.1f deg in %u cycles (%.1f s): %.3f rad/s, %.2f of the 0.3 commanded; drift "
+              "%.3f m, min margin %.1f mm\n", gait(), slope_deg, w.yaw * 180 / M_PI, w.cycles, w.cycles * kPeriod, w.yaw / (w.cycles * kPeriod), ratio,
               std::hypot(w.moved.x(), w.moved.y()), w.min_margin * 1000);
 }
 
-// base_link's y (left) is -X of frame {0}.
-TEST_F(OmniWalk, WalksASidewaysMetre) {
-  start_sim("0");
+// base_link's y (left) is -X of frame {0}. On the slope, across it (uphill is ahead).
+void OmniGait::sideways(const char* slope_deg, double metres) {
+  start_sim(slope_deg);
   const double vy = 0.03;  // m/s
-  const Walked w = walk({"--vy", "0.03", "--for", std::to_string(1.0 / vy)}, std::chrono::seconds(90));
+  const Walked w = walk({"--gait", gait(), "--vy", "0.03", "--for", lease(metres / vy)}, std::chrono::seconds(90));
   ASSERT_TRUE(w.stood_again) << "never back in step 1";
   EXPECT_FALSE(w.fault);
   const double left = -w.moved.x(), forward = w.moved.y();
-  EXPECT_GE(left, 0.9) << "moved " << w.moved.transpose();
+  EXPECT_GE(left, 0.9 * metres) << "moved " << w.moved.transpose();
   EXPECT_LT(std::abs(forward), 0.15 * left) << "moved " << w.moved.transpose();
   EXPECT_LT(std::abs(w.yaw), 0.15) << "turned " << w.yaw;
   EXPECT_GT(w.min_margin, 0.0);
@@ -134,15 +150,15 @@ TEST_F(OmniWalk, WalksASidewaysMetre) {
   EXPECT_NEAR(ratio, 1.0, 0.2) << w.cycles << " cycles";
   RecordProperty("left_m", std::to_string(left));
   RecordProperty("speed_ratio", std::to_string(ratio));
-  std::printf("sideways: %.3f m left, %.3f m forward, %.1f deg yaw in %u cycles (%.1f s): %.4f m/s, %.2f of the 0.03 "
-              "commanded; min margin %.1f mm\n", left, forward, w.yaw * 180 / M_PI, w.cycles, w.cycles * kPeriod,
+  std::printf("%s sideways on %s deg: %.3f m left, %.3f m forward, %.1f deg yaw in %u cycles (%.1f s): %.4f m/s, %.2f of "
+              "the 0.03 commanded; min margin %.1f mm\n", gait(), slope_deg, left, forward, w.yaw * 180 / M_PI, w.cycles, w.cycles * kPeriod,
               left / (w.cycles * kPeriod), ratio, w.min_margin * 1000);
 }
 
-// A curve up the slope: forward while turning, on 18 degrees.
-TEST_F(OmniWalk, FollowsACurveUpEighteenDegrees) {
-  start_sim("18");
-  const Walked w = walk({"--vx", "0.025", "--yaw-rate", "0.1", "--for", "12"}, std::chrono::seconds(60));
+// A curve: forward while turning, on flat ground and up 18 degrees.
+void OmniGait::curve(const char* slope_deg) {
+  start_sim(slope_deg);
+  const Walked w = walk({"--gait", gait(), "--vx", "0.025", "--yaw-rate", "0.1", "--for", lease(12)}, std::chrono::seconds(60));
   ASSERT_TRUE(w.stood_again) << "never back in step 1";
   EXPECT_FALSE(w.fault);
   const double path = std::hypot(w.moved.x(), w.moved.y());
@@ -151,10 +167,22 @@ TEST_F(OmniWalk, FollowsACurveUpEighteenDegrees) {
   EXPECT_GT(w.min_margin, 0.0);
   const double t = w.cycles * kPeriod;
   EXPECT_NEAR(w.yaw / (t * 0.1), 1.0, 0.3) << w.cycles << " cycles";
-  std::printf("curve on 18 deg: %.1f deg yaw, %.3f m (chord) in %u cycles (%.1f s): %.3f rad/s (%.2f of 0.1), %.4f m/s "
-              "(%.2f of 0.025; the chord of the arc), min margin %.1f mm\n", w.yaw * 180 / M_PI, path, w.cycles, t,
+  RecordProperty("yaw_ratio", std::to_string(w.yaw / (t * 0.1)));
+  RecordProperty("min_margin_mm", std::to_string(w.min_margin * 1000));
+  std::printf("%s curve on %s deg: %.1f deg yaw, %.3f m (chord) in %u cycles (%.1f s): %.3f rad/s (%.2f of 0.1), %.4f m/s "
+              "(%.2f of 0.025; the chord of the arc), min margin %.1f mm\n", gait(), slope_deg, w.yaw * 180 / M_PI, path, w.cycles, t,
               w.yaw / t, w.yaw / (t * 0.1), path / t, path / (t * 0.025), w.min_margin * 1000);
 }
+
+TEST_P(OmniGait, TurnsThroughNinetyDegreesOnTheSpot) { turn("0"); }
+TEST_P(OmniGait, TurnsThroughNinetyDegreesOnTheSpotOnEighteenDegrees) { turn("18"); }
+TEST_P(OmniGait, WalksASidewaysMetre) { sideways("0", 1.0); }
+TEST_P(OmniGait, WalksSidewaysHalfAMetreAcrossEighteenDegrees) { sideways("18", 0.5); }
+TEST_P(OmniGait, FollowsACurveOnFlatGround) { curve("0"); }
+TEST_P(OmniGait, FollowsACurveUpEighteenDegrees) { curve("18"); }
+
+INSTANTIATE_TEST_SUITE_P(Gaits, OmniGait, ::testing::Values("tripod", "ripple", "wave"),
+                         [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
 
 // cmd_vel: Twists at 10 Hz walk the robot (real time, loopback); 0.5 s after the last one the gait
 // stops at its next safe phase, back in step 1 within a gait cycle.

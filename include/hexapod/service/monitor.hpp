@@ -51,6 +51,7 @@ struct MonitorState {
 
 const char* phase_name(std::uint8_t phase);
 const char* controller_name(std::uint8_t controller);
+const char* gait_name(std::uint8_t gait);  // GaitCommand GAIT_*
 void imu_roll_pitch_deg(const sensor_msgs::msg::Imu& imu, double& roll, double& pitch);
 
 }  // namespace hexapod::service

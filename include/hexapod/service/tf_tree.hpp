@@ -50,7 +50,7 @@ std::string frame_prefix_for(const std::string& ros_namespace);
 
 // Feet of the supporting set in {G} (m): their mean height is where the support polygon lies.
 // NaN when no leg supports or q is not finite.
-double support_height(const RobotModel& model, const JointVector& q, double gamma, double beta, std::uint8_t supporting_set);
+double support_height(const RobotModel& model, const JointVector& q, double gamma, double beta, std::uint8_t supporting_legs);
 
 // The stability picture in frame `frame` ({G}): support polygon (closed LINE_STRIP, green while
 // statically stable, red otherwise), projected COG (orange sphere), ideal COG (centroid, blue
