@@ -85,5 +85,9 @@ gait:
   step_height: 0.03       # m
   period: 1.6             # s, one cycle of steps 2, 3, 4
   epsilon: 0.006          # m, the guard region of Fig. 20 (Table 3's epsilon)
+  handover: 0.06          # s, ripple and wave: a foot lands handover/2 before the next lifts and that one
+                          # lifts handover/2 late, so a landing the servos' lag delays never leaves fewer
+                          # feet down than planned (docs/experiments.md "Gaits on slopes": 0, 0.04-0.1 s)
+  periodic_target: support  # ripple and wave centre the COG on the feet down at the moment (or: stance)
   guard_timeout: 12.0     # s, longest wait in step 2 before the gait stops with a fault (the first
                           # step 2 on 26 deg needs about 3-7 s to centre the COG, by gains)

@@ -104,10 +104,18 @@ void ControlCore::tick(const JointVector& q_measured, double gamma, double beta,
     Stability b_only;
     compute_stability(model_, q_measured, gamma, beta, b, frames_, b_only);
     e = b_only.e;
+  } else if (out.support == SupportSet::kByLeg && model_.gait.periodic_target == PeriodicTarget::kStance) {
+    std::array<bool, kLegs> all{};
+    all.fill(true);
+    Stability stance;
+    compute_stability(model_, q_measured, gamma, beta, all, frames_, stance);
+    e = stance.e;
+    out.ideal_cog = stance.ideal_cog;
   }
   // e's polygon: set B's while the guard waits (so the tripod's e is continuous through step 2),
   // else the supporting legs'. When it changes (ripple, wave), e jumps without any motion.
   std::array<bool, kLegs> e_polygon = out.supporting;
+  if (out.support == SupportSet::kByLeg && model_.gait.periodic_target == PeriodicTarget::kStance) e_polygon.fill(true);
   if (gait_.waiting_for_cog()) {
     e_polygon.fill(false);
     for (std::size_t i : model_.set_b) e_polygon[i] = true;

@@ -140,8 +140,13 @@ CommandResult Gait::command(GaitCommandType type, const GaitParams& p, bool guar
     return reject(Refusal::kUnknownGait, "unknown gait %d (tripod 0, ripple 1, wave 2)", static_cast<int>(p.gait));
   if (phase_ == GaitPhase::kRelaxed) return reject(Refusal::kRelaxed, "robot is relaxed: send stand first");
   const Stroke xi = stroke_of(p);
+  // How far along the stroke a foot goes: 1/2 each way, more in ripple and wave with a hand-over.
+  const double sigma = swing_fraction(p.gait);
+  const double r = p.gait == GaitKind::kTripod ? 0.5
+                 : 0.5 * (1.0 - sigma + std::min(model_.gait.handover, 0.25 * sigma * p.period) / p.period) / (1.0 - sigma);
   for (std::size_t i = 0; i < kLegs; ++i) {
-    for (double u : {-0.5, -0.25, 0.25, 0.5}) {  // the ends, and between them for a turning stroke's arc
+    for (double u : {-2 * r, -r, r, 2 * r}) {  // the ends, and between them for a turning stroke's arc
+      u *= 0.5;
       for (double lift : {0.0, p.step_height}) {
         LegAngles q{};
         const Vec3 target = foot_on_stroke(xi, neutral_foot(model_, i), u) + Vec3(0.0, 0.0, lift);
@@ -154,7 +159,7 @@ CommandResult Gait::command(GaitCommandType type, const GaitParams& p, bool guar
     }
     // Ripple and wave swing along the chord: its middle, at full height.
     const Vec3 n = neutral_foot(model_, i);
-    const Vec3 mid = 0.5 * (foot_on_stroke(xi, n, -0.5) + foot_on_stroke(xi, n, 0.5)) + Vec3(0.0, 0.0, p.step_height);
+    const Vec3 mid = 0.5 * (foot_on_stroke(xi, n, -r) + foot_on_stroke(xi, n, r)) + Vec3(0.0, 0.0, p.step_height);
     LegAngles q{};
     if (p.gait != GaitKind::kTripod && leg_inverse(model_.legs[i], mid, q) != IkStatus::kOk)
       return reject(Refusal::kWorkspace, "step leaves the workspace of leg %s (mid-swing of a stroke of (%+.3f m, %+.3f m, "

@@ -211,6 +211,11 @@ RobotModel parse_robot_model(const std::string& yaml_text, const std::string& so
   m.gait.period = r.number(g, "period", "gait");
   m.gait.epsilon = r.number(g, "epsilon", "gait");
   m.gait.guard_timeout = r.number(g, "guard_timeout", "gait");
+  m.gait.handover = g["handover"] ? r.number(g, "handover", "gait") : 0.0;
+  const std::string target = g["periodic_target"] ? r.text(g, "periodic_target", "gait") : std::string("support");
+  if (target == "support") m.gait.periodic_target = PeriodicTarget::kSupport;
+  else if (target == "stance") m.gait.periodic_target = PeriodicTarget::kStance;
+  else r.fail("gait.periodic_target", "unknown target '" + target + "' (support or stance)");
   validate(m);
   return m;
 }
@@ -271,6 +276,7 @@ void validate(const RobotModel& m) {
   if (!(g.period > 0.0)) fail("gait.period", "must be positive");
   if (!(g.epsilon > 0.0)) fail("gait.epsilon", "must be positive");
   if (!(g.guard_timeout > 0.0)) fail("gait.guard_timeout", "must be positive");
+  if (!(g.handover >= 0.0 && g.handover <= 0.2)) fail("gait.handover", "must be in [0, 0.2] s");
 }
 
 }  // namespace hexapod

@@ -66,7 +66,17 @@ PeriodicGait::PeriodicGait(const RobotModel& model, GaitKind kind)
   p_ = p_n_;
 }
 
-bool PeriodicGait::in_swing(std::size_t leg, double c) const { return frac(c - phi_[leg]) < sigma_ - kEps; }
+// The swing window [a, b) of a leg's phase: sigma shortened by the hand-over at both ends.
+double PeriodicGait::swing_begin() const { return 0.5 * handover_ / period_; }
+double PeriodicGait::swing_end() const { return sigma_ - 0.5 * handover_ / period_; }
+// Fraction of a stroke from the centre to where a foot lands: a support lasts beta T plus the
+// hand-over, at the body's rate of one stroke per beta T.
+double PeriodicGait::reach() const { return 0.5 * (1.0 - sigma_ + handover_ / period_) / (1.0 - sigma_); }
+
+bool PeriodicGait::in_swing(std::size_t leg, double c) const {
+  const double psi = frac(c - phi_[leg]);
+  return psi >= swing_begin() - kEps && psi < swing_end() - kEps;
+}
 
 bool PeriodicGait::moving(std::size_t leg) const {
   if (state_ != State::kStepIn && state_ != State::kStepOut) return false;
@@ -78,19 +88,21 @@ bool PeriodicGait::moving(std::size_t leg) const {
   return false;
 }
 
-Vec3 PeriodicGait::landing(std::size_t leg) const { return foot_on_stroke(xi_, p_n_[leg], 0.5); }
+Vec3 PeriodicGait::landing(std::size_t leg) const { return foot_on_stroke(xi_, p_n_[leg], reach()); }
 
 // The feet at cycle phase 0 of a steady walk with stroke xi.
 void PeriodicGait::start_state(const Stroke& xi, Feet& p, std::array<double, kLegs>& lift, Feet& p_lo) const {
   for (std::size_t i = 0; i < kLegs; ++i) {
-    const double psi = frac(-phi_[i]);
-    p_lo[i] = foot_on_stroke(xi, p_n_[i], -0.5);
-    if (psi < sigma_ - kEps) {
-      const double tau = psi / sigma_;
-      p[i] = p_lo[i] + tau * (foot_on_stroke(xi, p_n_[i], 0.5) - p_lo[i]);
+    const double psi = frac(-phi_[i]), a = swing_begin(), b = swing_end(), r = reach();
+    p_lo[i] = foot_on_stroke(xi, p_n_[i], -r);
+    if (psi >= a - kEps && psi < b - kEps) {
+      const double tau = std::max(0.0, psi - a) / (b - a);
+      p[i] = p_lo[i] + tau * (foot_on_stroke(xi, p_n_[i], r) - p_lo[i]);
       lift[i] = height_ * std::sin(M_PI * tau);
-    } else {
-      p[i] = foot_on_stroke(xi, p_n_[i], 0.5 - (psi - sigma_) / (1.0 - sigma_));
+    } else {  // supporting since its landing at phase b, one stroke per beta T
+      double since = psi - b;
+      if (since < -kEps) since += 1.0;  // landed in the previous cycle
+      p[i] = foot_on_stroke(xi, p_n_[i], r - std::max(since, 0.0) / (1.0 - sigma_));
       lift[i] = 0.0;
     }
   }
@@ -98,6 +110,7 @@ void PeriodicGait::start_state(const Stroke& xi, Feet& p, std::array<double, kLe
 
 void PeriodicGait::start(double period, double height, const Stroke& xi) {
   period_ = period;
+  handover_ = std::min(model_.gait.handover, 0.25 * sigma_ * period);
   height_ = height;
   xi_ = xi;
   has_next_ = stop_requested_ = false;
@@ -113,6 +126,7 @@ void PeriodicGait::start(double period, double height, const Stroke& xi) {
 }
 
 void PeriodicGait::change(double period, const Stroke& xi) {
+  // handover_ follows the new period at the cycle start, with it.
   next_period_ = period;
   next_xi_ = xi;
   has_next_ = true;
@@ -172,15 +186,14 @@ void PeriodicGait::walk(double dt, Feet& feet) {
   } else {
     ++body_stalls_;
   }
+  const double a = swing_begin(), b = swing_end();
   for (std::size_t i = 0; i < kLegs; ++i) {
-    const double psi0 = frac(c_ - phi_[i]), psi1 = psi0 + dt / period_;
-    if (psi0 < sigma_ - kEps) {  // swinging: the rest of the way to the landing, in proportion
-      const double tau0 = psi0 / sigma_, tau1 = psi1 >= sigma_ - kEps ? 1.0 : psi1 / sigma_;
-      p_[i] += (tau1 - tau0) / (1.0 - tau0) * (landing(i) - p_[i]);
-      lift_[i] = tau1 >= 1.0 ? 0.0 : height_ * std::sin(M_PI * tau1);
-    } else if (psi1 >= 1.0) {  // lift-off
-      lift_[i] = 0.0;
-    }
+    if (!in_swing(i, c_)) continue;
+    // Swinging: the rest of the way to the landing, in proportion to the swing time left.
+    const double psi0 = std::max(frac(c_ - phi_[i]), a), psi1 = psi0 + dt / period_;
+    const double tau0 = (psi0 - a) / (b - a), tau1 = psi1 >= b - kEps ? 1.0 : (psi1 - a) / (b - a);
+    p_[i] += (tau1 - tau0) / (1.0 - tau0) * (landing(i) - p_[i]);
+    lift_[i] = tau1 >= 1.0 ? 0.0 : height_ * std::sin(M_PI * tau1);
   }
   c_ = c1;
   if (c_ >= 1.0) {
@@ -189,6 +202,7 @@ void PeriodicGait::walk(double dt, Feet& feet) {
     if (has_next_) {
       xi_ = next_xi_;
       period_ = next_period_;
+      handover_ = std::min(model_.gait.handover, 0.25 * sigma_ * period_);
       has_next_ = false;
     }
     if (stop_requested_) {

@@ -96,8 +96,9 @@ TEST(GaitPeriodic, WaveLiftsOneLegAtATimeRearToFrontLeftThenRight) {
       if (last[i] && !now[i]) order += robot().legs[i].name + " ";
     last = now;
   }
-  // Two cycles; the first lift-off of the cycle is the left rear leg (phase 0).
-  EXPECT_EQ(order, "FL2 FL1 FR3 FR2 FR1 FL3 FL2 FL1 FR3 FR2 FR1 ") << order;
+  // Two cycles from a cycle start; the first lift-off is the left rear leg's (phase 0, plus half
+  // the hand-over).
+  EXPECT_EQ(order, "FL3 FL2 FL1 FR3 FR2 FR1 FL3 FL2 FL1 FR3 FR2 FR1 ") << order;
 }
 
 TEST(GaitPeriodic, RippleKeepsFourFeetDownAndNeverLiftsNeighbours) {
@@ -109,7 +110,7 @@ TEST(GaitPeriodic, RippleKeepsFourFeetDownAndNeverLiftsNeighbours) {
   const RobotModel& m = robot();
   std::array<int, kLegs> lifts{};
   std::array<bool, kLegs> last = g.supporting_legs();
-  for (int k = 0; k < static_cast<int>(3.05 * 1.6 / kDt); ++k) {
+  for (int k = 0; k < static_cast<int>(3 * 1.6 / kDt) - 5; ++k) {
     g.update(kDt, 0.0, feet);
     const auto s = g.supporting_legs();
     ASSERT_LE(in_air(g), 2);
@@ -180,33 +181,45 @@ TEST(GaitPeriodic, SupportFeetDoNotSlideAndTheBodyFollowsTheTwist) {
   EXPECT_GE(runs, 16);
 }
 
-// Stepping in, a new twist mid-walk (to the opposite direction), stepping out: no foot target
-// moves more than 1.5 mm in a 2 ms tick (0.75 m/s), and the walk ends in the stance.
+// Stepping in, a new twist mid-walk (to the opposite direction), stepping out, ticking every dt:
+// the largest move of a foot target in one tick. Returns the time the walk took to stand again.
+double start_change_stop(GaitKind kind, double dt, double& worst) {
+  Gait g(robot());
+  FootTargets feet{}, prev{};
+  g.command(GaitCommandType::kStand, {}, false);
+  g.update(dt, 0.0, feet);
+  const FootTargets stance = feet;
+  EXPECT_TRUE(g.command(GaitCommandType::kWalk, velocity(kind, 0.02, 0.0, 0.1), false).accepted);
+  EXPECT_EQ(g.phase(), GaitPhase::kStepIn);
+  prev = feet;
+  worst = 0.0;
+  double t = 0.0;
+  bool changed = false, stopped = false;
+  for (; t < 20.0 && !(stopped && g.phase() == GaitPhase::kStand); t += dt) {
+    g.update(dt, 0.0, feet);
+    worst = std::max(worst, max_jump(prev, feet));
+    prev = feet;
+    if (!changed && t > 2.5) {
+      changed = g.command(GaitCommandType::kWalk, velocity(kind, -0.02, 0.01, -0.1), false).accepted;
+      EXPECT_TRUE(changed);
+    }
+    if (!stopped && t > 6.1) stopped = g.command(GaitCommandType::kStop, {}, false).accepted;
+  }
+  EXPECT_EQ(g.phase(), GaitPhase::kStand) << to_string(kind);
+  EXPECT_LT(max_jump(stance, feet), 1e-12) << to_string(kind);
+  return t;
+}
+
+// No foot target jumps: halving the tick halves the largest move in a tick (a jump would stay the
+// same size), and that move is within the swing's own speed (under 1.25 m/s). The walk ends in
+// the stance, at most two periods after the stop.
 TEST(GaitPeriodic, NoFootJumpsThroughStartChangeAndStop) {
   for (GaitKind kind : {GaitKind::kRipple, GaitKind::kWave}) {
-    Gait g(robot());
-    FootTargets feet{}, prev{};
-    ASSERT_TRUE(g.command(GaitCommandType::kStand, {}, false).accepted);
-    g.update(kDt, 0.0, feet);
-    const FootTargets stance = feet;
-    ASSERT_TRUE(g.command(GaitCommandType::kWalk, velocity(kind, 0.02, 0.0, 0.1), false).accepted);
-    EXPECT_EQ(g.phase(), GaitPhase::kStepIn);
-    prev = feet;
-    double worst = 0.0, t = 0.0;
-    bool changed = false, stopped = false;
-    for (; t < 20.0 && !(stopped && g.phase() == GaitPhase::kStand); t += kDt) {
-      g.update(kDt, 0.0, feet);
-      worst = std::max(worst, max_jump(prev, feet));
-      prev = feet;
-      if (!changed && t > 2.5) {
-        changed = g.command(GaitCommandType::kWalk, velocity(kind, -0.02, 0.01, -0.1), false).accepted;
-        ASSERT_TRUE(changed);
-      }
-      if (!stopped && t > 6.1) stopped = g.command(GaitCommandType::kStop, {}, false).accepted;
-    }
-    EXPECT_EQ(g.phase(), GaitPhase::kStand) << to_string(kind);
-    EXPECT_LT(worst, 1.5e-3) << to_string(kind);
-    EXPECT_LT(max_jump(stance, feet), 1e-12) << to_string(kind);
+    double coarse = 0.0, fine = 0.0;
+    const double t = start_change_stop(kind, kDt, coarse);
+    start_change_stop(kind, kDt / 2, fine);
+    EXPECT_LT(coarse, 2.5e-3) << to_string(kind);
+    EXPECT_LT(fine / coarse, 0.6) << to_string(kind) << ": " << fine << " m against " << coarse << " m";
     // The stop is taken at a cycle start (at most a period) and stepping out takes one period.
     EXPECT_LT(t, 6.1 + 2 * 1.6 + 0.01) << to_string(kind);
   }

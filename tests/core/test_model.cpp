@@ -86,6 +86,13 @@ TEST(Model, InvalidValuesAreRejectedWithTheField) {
   EXPECT_NE(load_error(edited("law: integrating", "law: fuzzy")).find("compensation.law: unknown law"), std::string::npos);
   EXPECT_EQ(parse_robot_model(edited("law: integrating", "law: positional"), "e.yaml").compensation.law, PostureLaw::kPositional);
   EXPECT_NE(load_error(edited("shift_per_rad: 0.065", "shift_per_rad: 0")).find("shift_per_rad: must be positive"), std::string::npos);
+  EXPECT_NE(load_error(edited("handover: 0.06", "handover: -0.01")).find("gait.handover: must be in [0, 0.2] s"), std::string::npos);
+  EXPECT_NE(load_error(edited("handover: 0.06", "handover: .nan")).find("gait.handover"), std::string::npos);
+  EXPECT_NE(load_error(edited("periodic_target: support", "periodic_target: middle")).find("gait.periodic_target: unknown target"),
+            std::string::npos);
+  EXPECT_EQ(parse_robot_model(edited("periodic_target: support", "periodic_target: stance"), "e.yaml").gait.periodic_target,
+            PeriodicTarget::kStance);
+  EXPECT_EQ(parse_robot_model(edited("  handover: 0.06", "  # handover"), "e.yaml").gait.handover, 0.0);  // optional
   EXPECT_NE(load_error("legs: [unclosed").find("not valid YAML"), std::string::npos);
   EXPECT_NE(load_error("- just\n- a list\n").find("expected a mapping"), std::string::npos);
 }

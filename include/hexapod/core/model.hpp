@@ -70,6 +70,10 @@ struct CompensationSpec {
   double max_angle = 0.35;       // rad, |theta_c| bound per axis
 };
 
+// What ripple and wave centre the COG on (the tripod always the polygon of the set it is about to
+// stand on, as the paper does): the polygon of the feet down at the moment, or all six feet's.
+enum class PeriodicTarget : std::uint8_t { kSupport, kStance };
+
 struct GaitDefaults {
   double stance_height = 0.14;   // m, frame {0} above the foot plane
   double stance_radius = 0.13;   // m, foot distance from the body centre when standing
@@ -78,6 +82,8 @@ struct GaitDefaults {
   double period = 1.6;           // s, one cycle (steps 2, 3, 4)
   double epsilon = 0.006;        // m, the guard region of Fig. 20
   double guard_timeout = 2.0;    // s
+  PeriodicTarget periodic_target = PeriodicTarget::kSupport;
+  double handover = 0.0;         // s, ripple and wave: both feet down when one lands and the next lifts
 };
 
 struct RobotModel {

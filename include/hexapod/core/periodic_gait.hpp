@@ -8,6 +8,8 @@
 // stroke centres their next support (exp(xi/2) p_n). With a constant stroke this is exactly
 // exp(u xi) p_n of the tripod. The body does not move on a tick that would take a support foot
 // out of reach (after a stroke change); the clock goes on, so that foot's swing comes.
+// Hand-over: a foot lands handover/2 early and the next lifts handover/2 late, so that a landing
+// the servos' lag makes late does not leave fewer feet down than the gait's plan.
 // Starting and stopping are at safe phases with the body still: stepping in, the legs move from
 // the stance to the cycle's start state in groups that swing together in the gait itself;
 // stepping out (from the start of a cycle) is the reverse. Each takes one period.
@@ -52,9 +54,14 @@ class PeriodicGait {
   std::uint32_t cycles() const { return cycles_; }
   std::uint64_t body_stalls() const { return body_stalls_; }  // ticks the body waited for a foot
   double cycle_phase() const { return c_; }
+  // Where a foot lands and lifts off, as a fraction of the stroke (+- this): 1/2 without a
+  // hand-over; more with one, as the support lasts longer at the same body rate.
+  double reach() const;
 
  private:
   bool in_swing(std::size_t leg, double c) const;
+  double swing_begin() const;
+  double swing_end() const;
   bool moving(std::size_t leg) const;  // stepping in or out now
   void start_state(const Stroke& xi, Feet& p, std::array<double, kLegs>& lift, Feet& p_lo) const;
   void step_group(double dt, bool out, Feet& feet);
@@ -71,6 +78,7 @@ class PeriodicGait {
 
   State state_ = State::kIdle;
   double period_ = 1.0, height_ = 0.0;
+  double handover_ = 0.0;  // s both feet of a hand-over are down (robot description: gait.handover)
   Stroke xi_, next_xi_;
   double next_period_ = 1.0;
   bool has_next_ = false;
