@@ -114,10 +114,25 @@ int main(int argc, char** argv) {
   hexapod::service::ServoControlFlags servo_flags;
   hexapod::sim::SimOptions sim_flags;  // --bus-latency-ms lands here
   hexapod::experiment::StudyConfig study;
+  std::vector<std::string> gaits{"tripod"};
+  std::string periodic_target;
+  double vx = 0.0, vy = 0.0, yaw_rate = 0.0;
   app.add_option("--engine", engine, "dds: real gateway and control processes; inproc: the same control core, safety "
                                      "filter and simulator in this process (study.hpp); auto: dds for one seed of a "
                                      "plain grid, inproc for --seeds > 1, --max-slope and --gain-sweep")
       ->capture_default_str()->check(CLI::IsMember({"auto", "dds", "inproc"}));
+  app.add_option("--gaits", gaits, "In-process: gaits, comma separated (tripod, ripple, wave); each with every "
+                                   "controller, labelled \"CONTROLLER GAIT\" when not the tripod")
+      ->delimiter(',')->capture_default_str()->check(CLI::IsMember({"tripod", "ripple", "wave"}));
+  app.add_option("--periodic-target", periodic_target, "In-process: what ripple and wave centre the COG on: support "
+                 "(the feet down at the moment) | stance (all six feet) [default: the robot description's "
+                 "gait.periodic_target]")->check(CLI::IsMember({"support", "stance"}));
+  auto* vx_opt = app.add_option("--vx", vx, "In-process: walk by body velocity, m/s forward (base_link x); any of --vx "
+                                            "--vy --yaw-rate replaces the paper's step straight ahead");
+  auto* vy_opt = app.add_option("--vy", vy, "In-process: body velocity to the left, m/s");
+  auto* yaw_opt = app.add_option("--yaw-rate", yaw_rate, "In-process: turn rate, rad/s");
+  app.add_flag("--footprints", study.footprints, "In-process grid: also DIR/<run>_feet.csv, every foot's world position "
+                                                 "and contact each period (scripts/plot_footprints.py draws them)");
   app.add_option("--seeds", seeds, "Seeds 1..N per combination (IMU noise, standing time before WALK); every "
                                    "summary figure then comes with its 95% confidence interval")
       ->capture_default_str()->check(CLI::Range(1, 100));
@@ -159,10 +174,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
-  if (engine == "auto") engine = (seeds > 1 || max_slope || !gain_sweep.empty()) ? "inproc" : "dds";
-  if (engine == "inproc" || max_slope || seeds > 1 || !gain_sweep.empty()) {
+  const bool by_velocity = vx_opt->count() + vy_opt->count() + yaw_opt->count() > 0;
+  const bool other_walk = by_velocity || gaits.size() != 1 || gaits.front() != "tripod";
+  if (engine == "auto") engine = (seeds > 1 || max_slope || !gain_sweep.empty() || other_walk) ? "inproc" : "dds";
+  if (engine == "inproc" || max_slope || seeds > 1 || !gain_sweep.empty() || other_walk) {
     if (engine == "dds") {  // a study is hundreds of runs: processes and discovery would dominate
-      std::fprintf(stderr, "hexapod_experiment: --seeds > 1, --max-slope and --gain-sweep run in-process (--engine inproc)\n");
+      std::fprintf(stderr, "hexapod_experiment: --seeds > 1, --max-slope, --gain-sweep, --gaits and --vx/--vy/--yaw-rate run "
+                           "in-process (--engine inproc)\n");
       return kExitUsage;
     }
   } else {
@@ -223,6 +241,8 @@ int main(int argc, char** argv) {
   }
   if (engine == "inproc") {
     if (stance_height > 0.0) model.gait.stance_height = stance_height;
+    if (!periodic_target.empty())
+      model.gait.periodic_target = periodic_target == "stance" ? hexapod::PeriodicTarget::kStance : hexapod::PeriodicTarget::kSupport;
     if (!compensation.empty())
       model.compensation.mode = compensation == "leg_angles" ? hexapod::CompensationMode::kLegAngles : hexapod::CompensationMode::kBodyShift;
     try {
@@ -252,6 +272,18 @@ int main(int argc, char** argv) {
       hexapod::experiment::parse_controller_spec(text, base, spec);
       specs.push_back(spec);
     }
+    {  // every controller in every gait
+      std::vector<hexapod::experiment::ControllerSpec> all;
+      for (const std::string& g : gaits)
+        for (auto spec : specs) {
+          spec.gait = g == "ripple" ? hexapod::GaitKind::kRipple : g == "wave" ? hexapod::GaitKind::kWave : hexapod::GaitKind::kTripod;
+          if (spec.gait != hexapod::GaitKind::kTripod) spec.label += " " + g;
+          all.push_back(spec);
+        }
+      specs = all;
+    }
+    study.by_velocity = by_velocity;
+    study.twist = {vx, vy, yaw_rate};
     study.out_dir = c.out_dir;
     study.jobs = jobs;
     study.duration_s = c.duration_s;
@@ -305,6 +337,9 @@ int main(int argc, char** argv) {
     nlohmann::json meta;
     meta["engine"] = "inproc";
     meta["mode"] = max_slope ? "max_slope" : "grid";
+    meta["gaits"] = gaits;
+    meta["periodic_target"] = model.gait.periodic_target == hexapod::PeriodicTarget::kStance ? "stance" : "support";
+    if (by_velocity) meta["twist"] = {{"vx_m_s", vx}, {"vy_m_s", vy}, {"yaw_rate_rad_s", yaw_rate}};
     meta["command"] = [&] {
       std::string s;
       for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
@@ -449,7 +484,8 @@ int main(int argc, char** argv) {
         r.spec.controller_label = specs[k].controller;
         r.spec.seed = c.seed;
         r.summary = results[k].summary;
-        r.climbed = hexapod::experiment::climbed(r.summary, study.min_cycles, study.min_progress, model.gait.step_length);
+        r.climbed = hexapod::experiment::climbed(r.summary, study.min_cycles, study.min_progress,
+                                                 1.5 * model.gait.step_length);  // the DDS engine walks the paper's tripod
         records.push_back(r);
       }
     hexapod::experiment::write_summary_ci_csv(c.out_dir + "/summary_ci.csv", records);

@@ -1,6 +1,7 @@
 #include "hexapod/experiment/inproc.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <random>
 
@@ -48,6 +49,34 @@ Row make_row(const Stability& s, const hw::RobotState& st, const sim::SimTelemet
 
 }  // namespace
 
+GaitParams walk_of(const RobotModel& model, GaitKind gait, bool by_velocity, const BodyTwist& twist) {
+  GaitParams w{model.gait.step_length, model.gait.step_height, model.gait.period};
+  w.gait = gait;
+  w.by_velocity = by_velocity;
+  w.twist = twist;
+  return w;
+}
+
+void write_footprints_csv(std::ostream& out, const RobotModel& model, const std::vector<FootSample>& feet) {
+  out << "time_s,body_x,body_y,body_yaw_deg";
+  for (const LegSpec& l : model.legs) out << ',' << l.name << "_x," << l.name << "_y," << l.name << "_z," << l.name << "_contact";
+  out << '\n';
+  char buf[64];
+  for (const FootSample& f : feet) {
+    std::snprintf(buf, sizeof buf, "%.4f,%.5f,%.5f,%.3f", f.time_s, f.body_x, f.body_y, f.body_yaw * kRadToDeg);
+    out << buf;
+    for (std::size_t i = 0; i < kLegs; ++i) {
+      std::snprintf(buf, sizeof buf, ",%.5f,%.5f,%.5f,%d", f.position[i][0], f.position[i][1], f.position[i][2], f.contact[i] ? 1 : 0);
+      out << buf;
+    }
+    out << '\n';
+  }
+}
+
+double advance_of(const GaitParams& w) {
+  return w.by_velocity ? std::hypot(w.twist.vx, w.twist.vy) * w.period : advance_per_cycle(w);
+}
+
 InprocResult run_inproc(const RobotModel& model, const GainSchedule* fuzzy, const InprocSpec& spec,
                         const std::atomic<bool>& cancel) {
   InprocResult res;
@@ -81,7 +110,7 @@ InprocResult run_inproc(const RobotModel& model, const GainSchedule* fuzzy, cons
                              ? std::uniform_real_distribution<double>(0.0, spec.max_start_delay_s)(rng) : 0.0;
     const long walk_at = std::lround(delay / spec.period_s);
     core.command(GaitCommandType::kStand, {});
-    const GaitParams walk{model.gait.step_length, model.gait.step_height, model.gait.period};
+    const GaitParams walk = walk_of(model, spec.gait, spec.by_velocity, spec.twist);
     const long periods = std::lround(spec.duration_s / spec.period_s);
     double overturn_at = -1.0;
     JointVector goal{};
@@ -99,6 +128,11 @@ InprocResult run_inproc(const RobotModel& model, const GainSchedule* fuzzy, cons
       }
       core.tick(state.position, state.imu.gamma, state.imu.beta, spec.period_s, goal, s, state.imu.valid);
       sim.telemetry(tel);
+      if (spec.footprints) {
+        const auto& q = tel.body_orientation;  // w x y z; yaw of the body's heading Y0 in the world
+        const double yaw = std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
+        res.feet.push_back({tel.sim_time, tel.body_position[0], tel.body_position[1], yaw, tel.foot_position, tel.foot_contact});
+      }
       res.rows.push_back(make_row(s, state, tel, core.gait().cycles(), spec.period_s, k));
       if (tel.overturned && overturn_at < 0.0) overturn_at = tel.sim_time;
       if (overturn_at >= 0.0 && tel.sim_time >= overturn_at + spec.after_overturn_s) break;

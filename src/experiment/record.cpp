@@ -8,8 +8,8 @@
 namespace hexapod::experiment {
 namespace {
 
-// GaitState PHASE_STEP_2..PHASE_STEP_4 (idl/hexapod_msgs/msg/GaitState.idl).
-constexpr std::uint8_t kPhaseStep2 = 2, kPhaseStep4 = 4, kPhaseHold = 5;
+// GaitState PHASE_STEP_2..PHASE_STEP_4, PHASE_STEP_IN..PHASE_STEP_OUT (idl/hexapod_msgs/msg/GaitState.idl).
+constexpr std::uint8_t kPhaseStep2 = 2, kPhaseStep4 = 4, kPhaseHold = 5, kPhaseStepIn = 6, kPhaseStepOut = 8;
 constexpr std::uint8_t kSupportAll = 0;  // StabilityState SUPPORT_ALL: step 2 still waiting
 
 std::string num(double v, const char* fmt = "%.6f") {
@@ -21,7 +21,9 @@ std::string num(double v, const char* fmt = "%.6f") {
 
 }  // namespace
 
-bool is_walking_phase(std::uint8_t phase) { return phase >= kPhaseStep2 && phase <= kPhaseStep4; }
+bool is_walking_phase(std::uint8_t phase) {
+  return (phase >= kPhaseStep2 && phase <= kPhaseStep4) || (phase >= kPhaseStepIn && phase <= kPhaseStepOut);
+}
 
 void assign_times(std::vector<Row>& rows) {
   const auto first = std::find_if(rows.begin(), rows.end(), [](const Row& r) { return r.has_truth; });

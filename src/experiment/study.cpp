@@ -52,15 +52,20 @@ InprocSpec make_spec(const StudyConfig& c, const ControllerSpec& k, double slope
   s.bus_latency_s = c.bus_latency_s;
   s.servo_control = c.servo_control;
   s.max_start_delay_s = c.max_start_delay_s;
+  s.gait = k.gait;
+  s.by_velocity = c.by_velocity;
+  s.twist = c.twist;
+  s.footprints = c.footprints;
   return s;
 }
 
-RunRecord record(const InprocSpec& spec, const InprocResult& r, const StudyConfig& c, double step_length) {
+RunRecord record(const InprocSpec& spec, const InprocResult& r, const StudyConfig& c, const RobotModel& model) {
   RunRecord rec;
   rec.spec = spec;
   rec.summary = r.summary;
   rec.error = r.ok ? "" : r.error;
-  rec.climbed = r.ok && climbed(r.summary, c.min_cycles, c.min_progress, step_length);
+  const double advance = advance_of(walk_of(model, spec.gait, spec.by_velocity, spec.twist));
+  rec.climbed = r.ok && climbed(r.summary, c.min_cycles, c.min_progress, advance);
   rec.wall_s = r.wall_s;
   return rec;
 }
@@ -87,10 +92,9 @@ std::string parse_controller_spec(const std::string& text, const PostureOptions&
   return {};
 }
 
-bool climbed(const RunSummary& s, std::uint32_t min_cycles, double min_progress, double step_length) {
-  const double advance = 1.5 * step_length * static_cast<double>(s.cycles);
+bool climbed(const RunSummary& s, std::uint32_t min_cycles, double min_progress, double advance) {
   return !s.overturned && !s.held && s.cycles >= min_cycles && std::isfinite(s.distance_m) &&
-         s.distance_m >= min_progress * advance;
+         s.distance_m >= min_progress * advance * static_cast<double>(s.cycles);
 }
 
 std::vector<RunRecord> run_grid(const RobotModel& model, const GainSchedule* fuzzy, const std::vector<double>& slopes,
@@ -115,7 +119,14 @@ std::vector<RunRecord> run_grid(const RobotModel& model, const GainSchedule* fuz
       for (std::size_t k = 0; k < r.rows.size(); k += static_cast<std::size_t>(c.csv_every)) kept.push_back(r.rows[k]);
       write_run_csv(csv, kept, model);
     }
-    out[i] = record(specs[i], r, c, model.gait.step_length);
+    if (r.ok && c.footprints) {
+      char stem[160];
+      std::snprintf(stem, sizeof stem, "/slope%g_dir%g_%s_seed%llu_feet.csv", specs[i].slope_deg, specs[i].direction_deg,
+                    file_label(specs[i].controller_label).c_str(), static_cast<unsigned long long>(specs[i].seed));
+      std::ofstream csv(c.out_dir + stem);
+      write_footprints_csv(csv, model, r.feet);
+    }
+    out[i] = record(specs[i], r, c, model);
     std::lock_guard<std::mutex> lock(m);
     progress(++done, specs.size(), out[i]);
   });
@@ -145,7 +156,7 @@ std::vector<MaxSlope> run_max_slope(const RobotModel& model, const GainSchedule*
     Chain& ch = chains[i];
     auto attempt = [&](double slope) {
       const InprocSpec spec = make_spec(c, controllers[ch.controller], slope, directions[ch.direction], ch.seed);
-      const RunRecord rec = record(spec, run_inproc(model, fuzzy, spec, cancel), c, model.gait.step_length);
+      const RunRecord rec = record(spec, run_inproc(model, fuzzy, spec, cancel), c, model);
       std::lock_guard<std::mutex> lock(m);
       runs.push_back(rec);
       progress(++done, total, rec);

@@ -6,11 +6,14 @@
 // cost more than the physics. tests/experiment checks it against the DDS path.
 #pragma once
 
+#include <array>
 #include <atomic>
+#include <ostream>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "hexapod/core/gait.hpp"
 #include "hexapod/core/model.hpp"
 #include "hexapod/core/posture.hpp"
 #include "hexapod/servo/config.hpp"
@@ -35,15 +38,36 @@ struct InprocSpec {
   servo::ServoControl servo_control;  // robot.yaml's servo_control (the gateway's, with its flags)
   double after_overturn_s = 1.0;
   double max_start_delay_s = 0.5; // WALK after a seeded 0..this standing time
+  GaitKind gait = GaitKind::kTripod;
+  bool by_velocity = false;       // walk at `twist` instead of the paper's step straight ahead
+  BodyTwist twist;
+  bool footprints = false;        // record the world position of every foot each period
 };
+
+// Where the feet were, each period: the footprints of a walk.
+struct FootSample {
+  double time_s = 0.0;
+  double body_x = 0.0, body_y = 0.0, body_yaw = 0.0;    // m, m, rad: the chest in the world
+  std::array<std::array<double, 3>, kLegs> position{};  // m, world
+  std::array<bool, kLegs> contact{};
+};
+
+// The walk a run commands: the robot description's step, height and period, in the spec's gait.
+GaitParams walk_of(const RobotModel& model, GaitKind gait, bool by_velocity, const BodyTwist& twist);
+// Metres the body advances per cycle of that walk (0 turning on the spot).
+double advance_of(const GaitParams& walk);
 
 struct InprocResult {
   bool ok = false;
   std::string error;
   std::vector<Row> rows;
   RunSummary summary;
+  std::vector<FootSample> feet;  // with spec.footprints
   double wall_s = 0.0;
 };
+
+// time_s, body_x, body_y, body_yaw_deg, then per leg NAME_x, NAME_y, NAME_z (m, world) and NAME_contact (0/1).
+void write_footprints_csv(std::ostream& out, const RobotModel& model, const std::vector<FootSample>& feet);
 
 // Never throws; fuzzy may be null unless the controller is fuzzy.
 InprocResult run_inproc(const RobotModel& model, const GainSchedule* fuzzy, const InprocSpec& spec,

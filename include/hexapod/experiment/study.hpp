@@ -5,7 +5,8 @@
 //              the resolution; then per controller and direction the mean and 95% CI over seeds
 // A slope counts as climbed when the run neither overturned nor held its gait on a fault (the
 // step 2 guard timing out), completed at least min_cycles gait cycles, and the body advanced at
-// least min_progress of the gait's own advance (1.5 step lengths a cycle: steps 3 and 4), so
+// least min_progress of the gait's own advance (tripod and ripple 1.5 step lengths a cycle, wave
+// 1.2; by velocity its speed times the period), so
 // that a robot sliding back down while its legs cycle has not climbed. Bisection assumes that
 // what is climbed at one slope is climbed at every gentler one; runs.csv keeps every run, so a
 // violation can be seen.
@@ -28,6 +29,7 @@ struct ControllerSpec {
   std::string label;  // none, linear-small, linear-large, fuzzy, linear:KPX/KPY/KDX/KDY
   ControllerMode mode = ControllerMode::kNone;
   PostureOptions posture;
+  GaitKind gait = GaitKind::kTripod;  // a gait other than the tripod is named in the label: "fuzzy ripple"
 };
 
 // Parses a controller name or "linear:KPX/KPY/KDX/KDY" (custom gains, Eqs. 13-14 units). The
@@ -49,6 +51,9 @@ struct StudyConfig {
   double max_start_delay_s = 0.5;  // WALK after a seeded 0..this standing time
   bool write_run_csv = true;     // DIR/<stem>.csv per grid run (max-slope runs write summaries only)
   int csv_every = 1;             // keep every Nth period in those files; 0: write none
+  bool by_velocity = false;      // every run walks at `twist` (base_link) instead of the paper's step
+  BodyTwist twist;
+  bool footprints = false;       // DIR/<stem>_feet.csv per grid run (write_footprints_csv)
 };
 
 struct RunRecord {
@@ -59,7 +64,8 @@ struct RunRecord {
   double wall_s = 0.0;
 };
 
-bool climbed(const RunSummary& s, std::uint32_t min_cycles, double min_progress, double step_length);
+// advance: metres the gait's walk moves the body per cycle (advance_of).
+bool climbed(const RunSummary& s, std::uint32_t min_cycles, double min_progress, double advance);
 
 using RunProgress = std::function<void(std::size_t done, std::size_t total, const RunRecord&)>;
 
