@@ -55,18 +55,64 @@ TEST(Study, ControllerSpecsParseNamesAndCustomGains) {
 TEST(Study, ClimbedMeansNoOverturnNoHoldEnoughCyclesAndProgress) {
   RunSummary s;
   s.cycles = 3;
-  s.distance_m = 0.12;  // 3 cycles of 5 cm steps advance 0.225 m: 53 %
-  EXPECT_TRUE(climbed(s, 3, 0.5, 0.05));
-  EXPECT_FALSE(climbed(s, 4, 0.5, 0.05));
-  EXPECT_FALSE(climbed(s, 3, 0.6, 0.05)) << "sliding back while the legs cycle is not climbing";
+  s.distance_m = 0.12;  // 3 tripod cycles of 5 cm steps advance 0.225 m: 53 %
+  GaitParams tripod{0.05, 0.03, 1.6};
+  const double a = advance_of(tripod);
+  EXPECT_DOUBLE_EQ(a, 0.075);  // 1.5 step lengths a cycle
+  EXPECT_TRUE(climbed(s, 3, 0.5, a));
+  EXPECT_FALSE(climbed(s, 4, 0.5, a));
+  EXPECT_FALSE(climbed(s, 3, 0.6, a)) << "sliding back while the legs cycle is not climbing";
   s.held = true;
-  EXPECT_FALSE(climbed(s, 3, 0.5, 0.05));
+  EXPECT_FALSE(climbed(s, 3, 0.5, a));
   s.held = false;
   s.overturned = true;
-  EXPECT_FALSE(climbed(s, 3, 0.5, 0.05));
+  EXPECT_FALSE(climbed(s, 3, 0.5, a));
   s.overturned = false;
   s.distance_m = NAN;
-  EXPECT_FALSE(climbed(s, 3, 0.5, 0.05));
+  EXPECT_FALSE(climbed(s, 3, 0.5, a));
+  // Each gait's own advance: the wave moves 1.2 step lengths a cycle, a velocity walk its speed.
+  GaitParams wave = tripod;
+  wave.gait = GaitKind::kWave;
+  EXPECT_NEAR(advance_of(wave), 0.06, 1e-12);
+  GaitParams v = walk_of(robot(), GaitKind::kRipple, true, {0.03, 0.04, 0.0});
+  EXPECT_NEAR(advance_of(v), 0.05 * robot().gait.period, 1e-12);
+}
+
+// Ripple by velocity, in-process: walks, labels nothing itself, and records footprints whose
+// contacts follow the gait (never fewer than four feet down while walking).
+TEST(Inproc, RippleByVelocityRecordsFootprints) {
+  InprocSpec spec;
+  spec.duration_s = 6.0;
+  spec.controller = ControllerMode::kNone;
+  spec.controller_label = "none ripple";
+  spec.gait = GaitKind::kRipple;
+  spec.by_velocity = true;
+  spec.twist = {0.0, 0.03, 0.0};
+  spec.footprints = true;
+  std::atomic<bool> cancel{false};
+  const InprocResult r = run_inproc(robot(), nullptr, spec, cancel);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.feet.size(), r.rows.size());
+  EXPECT_GE(r.summary.cycles, 2u);
+  const FootSample& first = r.feet.front();
+  const FootSample& last = r.feet.back();
+  int fewest = kLegs;
+  double walking_s = 0.0;  // the body moves only in PHASE_WALKING (not stepping in)
+  for (const Row& row : r.rows)
+    if (row.phase == 7) {
+      walking_s += spec.period_s;
+      int down = 0;
+      for (bool c : row.contact) down += c ? 1 : 0;
+      fewest = std::min(fewest, down);
+    }
+  // base_link y (left): the chest moved left of its heading at about 0.03 m/s while walking.
+  const double yaw = first.body_yaw, dx = last.body_x - first.body_x, dy = last.body_y - first.body_y;
+  const double left = -(dx * std::cos(yaw) + dy * std::sin(yaw));
+  EXPECT_NEAR(left / walking_s, 0.03, 0.003) << left << " m in " << walking_s << " s";
+  EXPECT_GE(fewest, 4);
+  std::ostringstream csv;
+  write_footprints_csv(csv, robot(), r.feet);
+  EXPECT_EQ(csv.str().substr(0, 53), "time_s,body_x,body_y,body_yaw_deg,FL1_x,FL1_y,FL1_z,F");
 }
 
 TEST(Inproc, WalksOnTheFlatWithTheTrueMarginPositive) {
