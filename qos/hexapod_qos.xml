@@ -60,17 +60,6 @@
           <address>127.0.0.1</address>
         </interfaceWhiteList>
       </transport_descriptor>
-      <!-- As hexapod_udpv4_loopback, for more than four participants on one domain (several robots,
-           their monitors): a unicast-only participant announces itself to the first
-           maxInitialPeersRange participant ports of each initial peer, 4 by default. -->
-      <transport_descriptor>
-        <transport_id>hexapod_udpv4_loopback_many</transport_id>
-        <type>UDPv4</type>
-        <maxInitialPeersRange>32</maxInitialPeersRange>
-        <interfaceWhiteList>
-          <address>127.0.0.1</address>
-        </interfaceWhiteList>
-      </transport_descriptor>
     </transport_descriptors>
 
     <!-- Default: UDPv4 only, same host included. Shared memory is opt-in (hexapod_participant_shm):
@@ -101,19 +90,16 @@
     </participant>
 
     <!-- UDP on 127.0.0.1 only, no SHM: tests (no /dev/shm leftovers, no traffic off the host) and
-         interoperability with a Cyclone participant restricted to loopback (PLATFORM.md). -->
+         interoperability with a Cyclone participant restricted to loopback (PLATFORM.md).
+         No initial peers, on purpose: participants announce themselves (SPDP) to the domain's
+         multicast group 239.255.0.1:7400+250*domain through 127.0.0.1 (on lo, which works here
+         although lo has no MULTICAST flag), so any number of participants find each other
+         (docs/scale.md). An initial peer list replaces that group: with 127.0.0.1 as the only peer,
+         Fast DDS announced only to the ports of participant ids 0-3 (maxInitialPeersRange 4), and
+         participants started 5th and later (id >= 4) never found each other. -->
     <participant profile_name="hexapod_participant_loopback">
       <rtps>
         <name>hexapod_loopback</name>
-        <builtin>
-          <initialPeersList>
-            <locator>
-              <udpv4>
-                <address>127.0.0.1</address>
-              </udpv4>
-            </locator>
-          </initialPeersList>
-        </builtin>
         <userTransports>
           <transport_id>hexapod_udpv4_loopback</transport_id>
         </userTransports>
@@ -122,21 +108,13 @@
     </participant>
 
     <!-- As hexapod_participant_loopback plus shared memory, hexapod_participant_shm's same-host
-         path without traffic off the host: the kill -9 test (tests/system/test_kill_storm.cpp) checks that
-         killed services leave no /dev/shm files behind. Use it for every participant: one on
-         hexapod_participant_loopback (UDP only) discovered only some of them. -->
+         path without traffic off the host (discovery by multicast on lo, as there): the kill -9
+         test (tests/system/test_kill_storm.cpp) checks that killed services leave no /dev/shm
+         files behind. Use it for every participant: one on hexapod_participant_loopback (UDP
+         only) discovered only some of them. -->
     <participant profile_name="hexapod_participant_loopback_shm">
       <rtps>
         <name>hexapod_loopback_shm</name>
-        <builtin>
-          <initialPeersList>
-            <locator>
-              <udpv4>
-                <address>127.0.0.1</address>
-              </udpv4>
-            </locator>
-          </initialPeersList>
-        </builtin>
         <userTransports>
           <transport_id>hexapod_udpv4_loopback</transport_id>
           <transport_id>hexapod_shm</transport_id>
@@ -677,22 +655,14 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
 
-    <!-- hexapod_participant_loopback for up to 32 participants on one domain (tests/interop: two
-         robots, their monitors and the test itself). -->
+    <!-- The same as hexapod_participant_loopback, kept by name for its users (tests/interop,
+         scripts/record_walk.sh, bench/dds/run_qos_bench.sh). It used to raise maxInitialPeersRange
+         to 32 to work around the initial peer limit that hexapod_participant_loopback no longer has. -->
     <participant profile_name="hexapod_participant_loopback_many">
       <rtps>
         <name>hexapod_loopback_many</name>
-        <builtin>
-          <initialPeersList>
-            <locator>
-              <udpv4>
-                <address>127.0.0.1</address>
-              </udpv4>
-            </locator>
-          </initialPeersList>
-        </builtin>
         <userTransports>
-          <transport_id>hexapod_udpv4_loopback_many</transport_id>
+          <transport_id>hexapod_udpv4_loopback</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>

@@ -5,7 +5,7 @@ set -e
 cd "$(dirname "$0")/.."
 export ROS_DOMAIN_ID=223
 B=build/src/apps
-P="--profile hexapod_participant_loopback_many --log-level warn"  # more than 4 participants
+P="--profile hexapod_participant_loopback_many --log-level warn"  # = hexapod_participant_loopback
 $B/hexapod_gateway --backend sim --slope-deg 26 $P --duration 45 > /tmp/r30.gw.log 2>&1 &
 $B/hexapod_control --controller fuzzy $P --duration 45 > /tmp/r30.ctl.log 2>&1 &
 $B/hexapod_state_publisher $P --duration 45 > /tmp/r30.sp.log 2>&1 &

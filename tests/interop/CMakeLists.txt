@@ -53,6 +53,8 @@ find_package(nlohmann_json REQUIRED)
 hexapod_interop_process_test(test_multi_robot test_multi_robot.cpp)
 target_link_libraries(test_multi_robot PRIVATE nlohmann_json::nlohmann_json)
 gtest_discover_tests(test_multi_robot PROPERTIES TIMEOUT 120 LABELS interop)
+hexapod_interop_process_test(test_many_participants test_many_participants.cpp)
+gtest_discover_tests(test_many_participants PROPERTIES TIMEOUT 60 LABELS interop)
 
 # Two network namespaces and a veth pair, made by the test (needs root, as in CI).
 find_program(HEXAPOD_FASTDDS fastdds REQUIRED)

@@ -27,8 +27,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 namespace profiles = dds::profiles;
 
-// Nine participants at a time (two gateways, two controls, two monitors, hexapod_cmd, the test):
-// more than the plain loopback profile's four initial peer ports.
+// Nine participants at a time (two gateways, two controls, two monitors, hexapod_cmd, the test);
+// the _many profile is now the plain loopback profile under its old name (docs/scale.md).
 constexpr const char* kProfile = "hexapod_participant_loopback_many";
 
 std::uint64_t ns_of(const builtin_interfaces::msg::Time& t) {

@@ -1,0 +1,65 @@
+// Many participants on one domain with the plain loopback profile (docs/scale.md): six robots
+// (twelve participants), then this test's own participant, the thirteenth. It must see every
+// gateway's /diagnostics writer and every robot's joint commands. Those commands flow only when a
+// robot's gateway and control found each other, which the last robots (participant ids 10, 11)
+// never did while the profile listed 127.0.0.1 as its only initial peer: Fast DDS then announced
+// only to the ports of participant ids 0-3, and participants with ids >= 4 never met.
+#include <chrono>
+#include <memory>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "hexapod/dds/context.hpp"
+#include "hexapod/dds/profiles.hpp"
+#include "robot_processes.hpp"
+
+namespace hexapod::interop_test {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace profiles = dds::profiles;
+
+constexpr int kRobots = 6;
+
+TEST(ManyParticipants, ThirteenOnThePlainLoopbackProfileAllFindEachOther) {
+  setenv("ROS_DOMAIN_ID", std::to_string(dds::test::random_domain()).c_str(), 1);
+  std::vector<std::unique_ptr<RobotProcesses>> robots;
+  for (int i = 1; i <= kRobots; ++i) {
+    RobotOptions o;
+    o.ros_namespace = "r" + std::to_string(i);
+    o.profile = std::string(profiles::kParticipantLoopback);
+    robots.push_back(std::make_unique<RobotProcesses>(o));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // ids in start order
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  dds::ContextOptions co;
+  co.qos_file = HEXAPOD_DEFAULT_QOS_FILE;
+  co.participant_profile = std::string(profiles::kParticipantLoopback);
+  dds::Context ctx(co);
+  auto diagnostics = ctx.create_reader<diagnostic_msgs::msg::DiagnosticArray>("/diagnostics", profiles::kDiagnostics.reader);
+  std::vector<dds::Reader<hexapod_msgs::msg::JointCommand>> commands;
+  for (int i = 1; i <= kRobots; ++i)
+    commands.push_back(ctx.create_reader<hexapod_msgs::msg::JointCommand>("/r" + std::to_string(i) + "/joint_commands",
+                                                                           profiles::kCommandStream.reader));
+  // A late joiner may wait for the others' next announcement (3 s) on a loaded machine.
+  std::set<int> commanding;
+  const auto end = Clock::now() + std::chrono::seconds(20);
+  while (Clock::now() < end && (commanding.size() < kRobots || diagnostics.status().matched_writers < kRobots)) {
+    hexapod_msgs::msg::JointCommand c;
+    for (int i = 0; i < kRobots; ++i)
+      if (commands[static_cast<std::size_t>(i)].take_latest(c)) commanding.insert(i + 1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::string logs;
+  for (auto& r : robots) logs += r->logs() + "\n";
+  EXPECT_EQ(diagnostics.status().matched_writers, kRobots) << logs;
+  EXPECT_EQ(commanding.size(), static_cast<std::size_t>(kRobots)) << logs;
+  for (auto& r : robots) EXPECT_TRUE(r->running()) << r->logs();
+}
+
+}  // namespace
+}  // namespace hexapod::interop_test
