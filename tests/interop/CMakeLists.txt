@@ -57,10 +57,12 @@ hexapod_interop_process_test(test_many_participants test_many_participants.cpp)
 gtest_discover_tests(test_many_participants PROPERTIES TIMEOUT 60 LABELS interop)
 
 # Two network namespaces and a veth pair, made by the test (needs root, as in CI).
-find_program(HEXAPOD_FASTDDS fastdds REQUIRED)
+# The server binary itself, not the `fastdds discovery` wrapper: the test's kill must reach the
+# server, and killing the Python wrapper left its child running (fastdds-tools).
+find_program(HEXAPOD_FAST_DISCOVERY_SERVER fast-discovery-server REQUIRED)
 hexapod_interop_process_test(test_network test_network.cpp)
 target_link_libraries(test_network PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(test_network PRIVATE HEXAPOD_FASTDDS="${HEXAPOD_FASTDDS}")
+target_compile_definitions(test_network PRIVATE HEXAPOD_FAST_DISCOVERY_SERVER="${HEXAPOD_FAST_DISCOVERY_SERVER}")
 # RUN_SERIAL: the namespaces isolate addresses and ports, but a robot, a discovery server and the
 # remote tools at once keep their timing on a loaded 2-core machine only when run alone.
 gtest_discover_tests(test_network PROPERTIES TIMEOUT 150 LABELS interop RUN_SERIAL TRUE)

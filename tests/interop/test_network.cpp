@@ -93,7 +93,7 @@ TEST_F(Network, MonitorAndCycloneClientOnAnotherHostWithMulticastDiscovery) {
 
 TEST_F(Network, MonitorOnAnotherHostThroughADiscoveryServer) {
   NetnsPair net(/*multicast_route=*/false);
-  Child server(in_netns(net.robot(), {HEXAPOD_FASTDDS, "discovery", "-i", "0", "-l", NetnsPair::kRobotAddress, "-p", "11811"}),
+  Child server(in_netns(net.robot(), {HEXAPOD_FAST_DISCOVERY_SERVER, "-i", "0", "-l", NetnsPair::kRobotAddress, "-p", "11811"}),
                dds::test::temp_path("server.err"), dds::test::temp_path("server.out"));
   setenv("ROS_DISCOVERY_SERVER", "10.200.0.1:11811", 1);
   RobotProcesses robot(robot_side(net));
