@@ -48,6 +48,17 @@ eprosima::fastrtps::Duration_t scaled(const eprosima::fastrtps::Duration_t& peri
   return eprosima::fastrtps::Duration_t(static_cast<double>(period.to_ns()) * 1e-9 * scale);
 }
 
+// Fast DDS 2.9 arms a reader's deadline timer for the time left truncated to whole milliseconds
+// (DataReaderImpl::deadline_timer_reschedule, duration_cast<milliseconds>), so a miss fired up to
+// 1 ms before the deadline: 5 of 6 ms at 500 Hz, 2 of 3 at 1 kHz (docs/stalls.md). Asking for
+// 1 ms - 1 ns more makes the truncated timer fire at the deadline, never before it. A longer
+// requested deadline only widens what it matches (offered <= requested).
+eprosima::fastrtps::Duration_t armed_as_asked(const eprosima::fastrtps::Duration_t& period) {
+  if (period == eprosima::fastrtps::c_TimeInfinite) return period;
+  const std::int64_t ns = static_cast<std::int64_t>(period.to_ns()) + 999'999;
+  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1'000'000'000), static_cast<std::uint32_t>(ns % 1'000'000'000));
+}
+
 
 // Loads a profile file once per process (later calls return the first load's result at once);
 // the lock makes a second Context wait until the first load is done.
@@ -218,17 +229,12 @@ eprosima::fastdds::dds::DataReader* Context::create_reader_entity(std::string_vi
                     << StatusMask::subscription_matched();
   // Data-available goes to the listener only when asked for; otherwise a Waiter sees it.
   if (listener->wants_data_callback()) mask << StatusMask::data_available();
-  eprosima::fastdds::dds::DataReader* reader = nullptr;
-  if (options_.deadline_scale == 1.0) {
-    reader = subscriber_->create_datareader_with_profile(topic, profile_name, listener, mask);
-  } else {
-    eprosima::fastdds::dds::DataReaderQos qos;
-    if (subscriber_->get_datareader_qos_from_profile(profile_name, qos) != ReturnCode_t::RETCODE_OK) {
-      throw DdsError("cannot read data_reader profile '" + profile_name + "'");
-    }
-    qos.deadline().period = scaled(qos.deadline().period, options_.deadline_scale);
-    reader = subscriber_->create_datareader(topic, qos, listener, mask);
+  eprosima::fastdds::dds::DataReaderQos qos;
+  if (subscriber_->get_datareader_qos_from_profile(profile_name, qos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot read data_reader profile '" + profile_name + "'");
   }
+  qos.deadline().period = armed_as_asked(scaled(qos.deadline().period, options_.deadline_scale));
+  auto* reader = subscriber_->create_datareader(topic, qos, listener, mask);
   if (reader == nullptr) {
     throw DdsError("cannot create DataReader on " + topic->get_name() + " with profile '" + profile_name + "' (" +
                    why_no_entity("subscribe", topic->get_name()) + ")");

@@ -1,13 +1,26 @@
 #include "hexapod/dds/listeners.hpp"
 
+#include <algorithm>
+#include <limits>
 #include <utility>
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include <fastdds/rtps/common/InstanceHandle.h>
 
 namespace hexapod::dds {
 
-ReaderListener::ReaderListener(std::string topic, ReaderCallbacks callbacks)
-    : topic_(std::move(topic)), callbacks_(std::move(callbacks)) {}
+namespace {
+std::int64_t to_ns(const eprosima::fastrtps::Duration_t& d) {
+  return static_cast<std::int64_t>(d.seconds) * 1'000'000'000 + static_cast<std::int64_t>(d.nanosec);
+}
+}  // namespace
+
+ReaderListener::ReaderListener(std::string topic, ReaderCallbacks callbacks, EventLog* events)
+    : topic_(std::move(topic)), callbacks_(std::move(callbacks)), events_(events) {}
 
 ReaderStatus ReaderListener::status() const {
   ReaderStatus s;
@@ -17,9 +30,14 @@ ReaderStatus ReaderListener::status() const {
   return s;
 }
 
-void ReaderListener::on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* /*reader*/,
+void ReaderListener::on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,
                                                   const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) {
   const auto total = static_cast<std::uint64_t>(status.total_count);
+  if (events_ != nullptr && reader != nullptr) {
+    const std::int64_t t = EventLog::now_ns();
+    events_->record("requested_deadline_missed", topic_, t - to_ns(reader->get_qos().deadline().period), t,
+                    static_cast<std::uint64_t>(std::max<std::int64_t>(1, status.total_count_change)));
+  }
   deadline_missed_.store(total);
   deadline_log_.warn(topic_ + ": requested deadline missed (" + std::to_string(total) + " so far)");
   if (callbacks_.on_deadline_missed) callbacks_.on_deadline_missed(total);
@@ -46,20 +64,46 @@ void ReaderListener::on_data_available(eprosima::fastdds::dds::DataReader* /*rea
   if (callbacks_.on_data) callbacks_.on_data();
 }
 
-WriterListener::WriterListener(std::string topic) : topic_(std::move(topic)) {}
+WriterListener::WriterListener(std::string topic, EventLog* events) : topic_(std::move(topic)), events_(events) {}
 
 WriterStatus WriterListener::status() const {
   WriterStatus s;
   s.deadline_missed = deadline_missed_.load();
+  s.deadline_early_reports = early_reports_.load();
   s.matched_readers = matched_.load();
   return s;
 }
 
-void WriterListener::on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter* /*writer*/,
+void WriterListener::on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter* writer,
                                                 const eprosima::fastdds::dds::OfferedDeadlineMissedStatus& status) {
-  const auto total = static_cast<std::uint64_t>(status.total_count);
-  deadline_missed_.store(total);
+  const std::int64_t now = EventLog::now_ns();
+  const std::int64_t deadline = to_ns(writer->get_qos().deadline().period);
+  const std::int64_t last = last_write_ns_.load();
+  const auto n = static_cast<std::uint64_t>(std::max<std::int64_t>(1, status.total_count_change));
+  // Fast DDS 2.9 arms this timer for the time left truncated to whole milliseconds
+  // (DataWriterImpl::deadline_timer_reschedule), so it fires up to 1 ms before the deadline. A
+  // report while the last write is younger than the deadline is that, not a miss: counted apart.
+  if (last != 0 && now - last < deadline) {
+    early_reports_.fetch_add(n);
+    if (events_ != nullptr) events_->record("offered_deadline_early", topic_, last, now, n);
+    return;
+  }
+  const std::uint64_t total = deadline_missed_.fetch_add(n) + n;
+  if (events_ != nullptr) events_->record("offered_deadline_missed", topic_, now - deadline, now, n);
   deadline_log_.warn(topic_ + ": offered deadline missed (" + std::to_string(total) + " so far)");
+}
+
+void WriterListener::wrote(eprosima::fastdds::dds::DataWriter* writer, std::int64_t started_ns) {
+  const std::int64_t now = started_ns;
+  const std::int64_t last = last_write_ns_.exchange(now);
+  if (events_ == nullptr) return;
+  std::int64_t deadline = deadline_ns_.load(std::memory_order_relaxed);
+  if (deadline < 0) {
+    const auto& period = writer->get_qos().deadline().period;
+    deadline = period == eprosima::fastrtps::c_TimeInfinite ? std::numeric_limits<std::int64_t>::max() : to_ns(period);
+    deadline_ns_.store(deadline, std::memory_order_relaxed);
+  }
+  if (last != 0 && now - last > deadline) events_->record("write_gap", topic_, last, now);
 }
 
 void WriterListener::on_publication_matched(eprosima::fastdds::dds::DataWriter* /*writer*/,

@@ -2,8 +2,9 @@
 add_executable(dds_test_peer dds_test_peer.cpp)
 target_link_libraries(dds_test_peer PRIVATE hexapod_dds hexapod_warnings)
 
-add_executable(test_dds test_dds_unit.cpp test_dds_exchange.cpp test_latency_stats.cpp)
-target_link_libraries(test_dds PRIVATE hexapod_dds GTest::gtest_main hexapod_test_support hexapod_warnings)
+add_executable(test_dds test_dds_unit.cpp test_dds_exchange.cpp test_deadline_timing.cpp test_latency_stats.cpp)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(test_dds PRIVATE hexapod_dds nlohmann_json::nlohmann_json GTest::gtest_main hexapod_test_support hexapod_warnings)
 target_include_directories(test_dds PRIVATE "${PROJECT_SOURCE_DIR}/bench/dds")
 target_compile_definitions(test_dds PRIVATE DDS_TEST_PEER="$<TARGET_FILE:dds_test_peer>")
 add_dependencies(test_dds dds_test_peer)

@@ -54,6 +54,7 @@ struct ContextOptions {
   std::string ros_namespace{kDefaultNamespace};                 // for relative topic names
   std::optional<SecurityFiles> security;                        // unset: no DDS-Security
   std::string participant_name;                                 // empty: the profile's
+  EventLog* event_log = nullptr;                                // deadline misses with their time
 };
 
 // The names of the participants discovered on the domain, by GUID prefix (participant listener).
@@ -78,7 +79,7 @@ class Context {
 
   template <class T>
   Writer<T> create_writer(std::string_view ros_name, std::string_view profile) {
-    auto listener = std::make_unique<WriterListener>(topic_name(ros_name));
+    auto listener = std::make_unique<WriterListener>(topic_name(ros_name), options_.event_log);
     auto* entity = create_writer_entity(ros_name, make_type<T>(), profile, listener.get());
     auto* raw = listener.get();
     writer_listeners_.push_back(std::move(listener));
@@ -87,7 +88,7 @@ class Context {
 
   template <class T>
   Reader<T> create_reader(std::string_view ros_name, std::string_view profile, ReaderCallbacks callbacks = {}) {
-    auto listener = std::make_unique<ReaderListener>(topic_name(ros_name), std::move(callbacks));
+    auto listener = std::make_unique<ReaderListener>(topic_name(ros_name), std::move(callbacks), options_.event_log);
     auto* entity = create_reader_entity(ros_name, make_type<T>(), profile, listener.get());
     auto* raw = listener.get();
     reader_listeners_.push_back(std::move(listener));

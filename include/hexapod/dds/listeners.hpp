@@ -12,6 +12,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/rtps/common/Guid.h>
 
+#include "hexapod/dds/event_log.hpp"
 #include "hexapod/dds/rate_limited_log.hpp"
 
 namespace hexapod::dds {
@@ -36,7 +37,8 @@ struct ReaderCallbacks {
 
 class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
  public:
-  ReaderListener(std::string topic, ReaderCallbacks callbacks);
+  // events: where deadline misses are also logged with their time (nullptr: counted only).
+  ReaderListener(std::string topic, ReaderCallbacks callbacks, EventLog* events = nullptr);
 
   ReaderStatus status() const;
   bool wants_data_callback() const { return static_cast<bool>(callbacks_.on_data); }
@@ -52,6 +54,7 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
  private:
   std::string topic_;
   ReaderCallbacks callbacks_;
+  EventLog* events_;
   std::atomic<std::uint64_t> deadline_missed_{0};
   std::atomic<std::uint64_t> samples_lost_{0};
   std::atomic<std::int32_t> matched_{0};
@@ -60,14 +63,18 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
 
 struct WriterStatus {
   std::uint64_t deadline_missed = 0;  // offered deadline misses (this writer wrote too late)
+  std::uint64_t deadline_early_reports = 0;  // Fast DDS reported a miss before the deadline had passed
   std::int32_t matched_readers = 0;
 };
 
 class WriterListener final : public eprosima::fastdds::dds::DataWriterListener {
  public:
-  explicit WriterListener(std::string topic);
+  explicit WriterListener(std::string topic, EventLog* events = nullptr);
 
   WriterStatus status() const;
+  // After each write: keeps when it started (EventLog::now_ns()), against which a reported offered miss is checked; with an
+  // event log, a gap since the last write longer than the deadline is logged as "write_gap".
+  void wrote(eprosima::fastdds::dds::DataWriter* writer, std::int64_t started_ns);
 
   void on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter* writer,
                                   const eprosima::fastdds::dds::OfferedDeadlineMissedStatus& status) override;
@@ -76,8 +83,12 @@ class WriterListener final : public eprosima::fastdds::dds::DataWriterListener {
 
  private:
   std::string topic_;
+  EventLog* events_;
   std::atomic<std::uint64_t> deadline_missed_{0};
+  std::atomic<std::uint64_t> early_reports_{0};
   std::atomic<std::int32_t> matched_{0};
+  std::atomic<std::int64_t> last_write_ns_{0};
+  std::atomic<std::int64_t> deadline_ns_{-1};  // read from the QoS at the first write
   RateLimitedLog deadline_log_;
 };
 

@@ -13,13 +13,16 @@ namespace hexapod::dds {
 template <class T>
 class Writer {
  public:
-  Writer(eprosima::fastdds::dds::DataWriter* writer, const WriterListener* listener)
+  Writer(eprosima::fastdds::dds::DataWriter* writer, WriterListener* listener)
       : writer_(writer), listener_(listener) {}
 
   // Publishes one sample. False if Fast DDS refused it (no exception: callable from a loop).
   bool write(const T& sample) {
     // DataWriter::write takes void*; it does not modify the sample.
-    return writer_->write(const_cast<T*>(&sample));
+    const std::int64_t t = EventLog::now_ns();  // before: the deadline counts from the write's start
+    const bool ok = writer_->write(const_cast<T*>(&sample));
+    listener_->wrote(writer_, t);
+    return ok;
   }
 
   WriterStatus status() const { return listener_->status(); }
@@ -38,7 +41,7 @@ class Writer {
 
  private:
   eprosima::fastdds::dds::DataWriter* writer_;
-  const WriterListener* listener_;
+  WriterListener* listener_;
 };
 
 }  // namespace hexapod::dds
