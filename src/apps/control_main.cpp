@@ -8,7 +8,7 @@
 #include "hexapod/core/paths.hpp"
 #include "hexapod/service/control.hpp"
 #include "hexapod/dds/signal_watcher.hpp"
-#include "hexapod/service/rate_loop.hpp"
+#include "hexapod/service/realtime.hpp"
 
 int main(int argc, char** argv) {
   using namespace hexapod::service;
@@ -30,9 +30,12 @@ int main(int argc, char** argv) {
                                          "time) and the joint states fault after --lockstep-timeout of wall time");
   app.add_option("--lockstep-timeout", o.lockstep_timeout, "s of wall time without a joint state before the fault, with --lockstep")
       ->capture_default_str()->check(CLI::Range(0.1, 60.0));
+  RealtimeOptions rt;
+  add_realtime_options(app, rt);
   if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
   try {
     finish_common_options(o.common);
+    check_realtime_options(rt);
   } catch (const CLI::Error& e) {
     std::fprintf(stderr, "hexapod_control: %s\n", e.what());
     return kExitUsage;
@@ -53,11 +56,13 @@ int main(int argc, char** argv) {
     // Real-time priority before the participant exists: its receive and event threads inherit it, so
     // a loaded machine cannot starve the sensor path the loop waits on (measured: docs/reliability-load.md).
     // Not in lockstep: paced by messages, where real-time threads of two runs starve each other.
-    if (!o.lockstep) RateLoop::try_realtime(49);
+    const RealtimeSetup realtime = setup_realtime(rt, "control", o.common.period_ms, 49, !o.lockstep);
+    o.common.event_log = realtime.events.get();
     ControlService service(o, model, fuzzy.get());
     running = &service;
     if (stop_early) service.stop();
     const int rc = service.run();
+    if (realtime.events) realtime.events->stop();
     running = nullptr;
     return rc;
   } catch (const std::exception& e) {

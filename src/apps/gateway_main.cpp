@@ -8,7 +8,7 @@
 #include "hexapod/core/units.hpp"
 #include "hexapod/dds/domain.hpp"
 #include "hexapod/dds/signal_watcher.hpp"
-#include "hexapod/service/rate_loop.hpp"
+#include "hexapod/service/realtime.hpp"
 #include "hexapod/dynamixel/backend.hpp"
 #include "hexapod/hw/loopback.hpp"
 #include "hexapod/service/gateway.hpp"
@@ -55,6 +55,8 @@ int main(int argc, char** argv) {
   add_common_options(app, o.common);
   add_stats_window_option(app, o.common);
   add_backend_options(app, b);
+  RealtimeOptions rt;
+  add_realtime_options(app, rt);
   ServoControlFlags servo_flags;
   add_servo_control_options(app, servo_flags, b.sim);
   app.add_flag("--lockstep", o.lockstep, "Advance the backend one period per joint command (sim: deterministic, faster than real time)");
@@ -73,6 +75,7 @@ int main(int argc, char** argv) {
     if (b.backend == "dynamixel" && b.bus.servo_port.empty()) throw CLI::ValidationError("--servo-port", "required with --backend dynamixel");
     if (o.lockstep && b.backend == "dynamixel") throw CLI::ValidationError("--lockstep", "a real robot cannot run in lockstep");
     o.at_start = !at_start.empty() ? at_start : b.backend == "dynamixel" ? "relax" : "hold";
+    check_realtime_options(rt);
   } catch (const CLI::Error& e) {
     std::fprintf(stderr, "hexapod_gateway: %s\n", e.what());
     return kExitUsage;
@@ -135,12 +138,15 @@ int main(int argc, char** argv) {
     {
       // Real-time priority before the participant exists: its receive and event threads inherit it, so
       // a loaded machine cannot starve the sensor path the loop waits on (measured: docs/reliability-load.md).
-      // Not in lockstep (GatewayService::run() says why).
-      if (!o.lockstep) RateLoop::try_realtime(50);
+      // Not in lockstep: paced by messages, where real-time threads of two runs on one host starved
+      // each other's recorders (all their threads busy at 48-50 on both cores).
+      const RealtimeSetup realtime = setup_realtime(rt, "gateway", o.common.period_ms, 50, !o.lockstep);
+      o.common.event_log = realtime.events.get();
       GatewayService service(o, model, std::move(hw));
       running = &service;
       if (stop_early) service.stop();
       rc = service.run();
+      if (realtime.events) realtime.events->stop();
       running = nullptr;
     }
     return rc;

@@ -119,6 +119,8 @@ struct ControlService::Impl {
   bool last_accepted = false;
   std::string last_reason;
   std::uint64_t ticks = 0, invalid_states = 0, seq = 0, repeated_states = 0;
+  std::uint64_t tick_overruns = 0;  // ticks whose work took longer than the period
+  Clock::time_point last_tick_start{};
   std::uint64_t js_missed_in_run = 0, imu_missed_in_run = 0, cmd_offered_missed_in_run = 0;
   bool window_open = false;  // --stats-after: counters at its start
   std::uint64_t window_js = 0, window_imu = 0, window_cmd_offered = 0, window_ticks = 0;
@@ -351,12 +353,21 @@ void ControlService::Impl::on_imu() {
 void ControlService::Impl::on_joint_state() {
   std::lock_guard<std::mutex> lock(mutex);
   if (!ticking) return;
-  handle_joint_state(std::chrono::duration<double>(Clock::now() - t0).count());
+  const auto start = Clock::now();
+  handle_joint_state(std::chrono::duration<double>(start - t0).count());
+  const auto end = Clock::now();
+  auto ns = [](Clock::time_point t) { return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count(); };
+  if (end - start > o.common.period()) {  // the answer left later than the next state is due
+    ++tick_overruns;
+    if (o.common.event_log != nullptr) o.common.event_log->record("overrun", "tick", ns(start), ns(end));
+  }
+  // Where a delay sits in the chain: joint states reaching this process over 2 periods apart.
+  if (o.common.event_log != nullptr && last_tick_start != Clock::time_point{} && start - last_tick_start > 2 * o.common.period())
+    o.common.event_log->record("input_gap", "joint_states", ns(last_tick_start), ns(start));
+  last_tick_start = start;
 }
 
 int ControlService::Impl::run() {
-  // The other half of the loop: real-time priority where permitted, like the gateway.
-  if (!o.lockstep && RateLoop::try_realtime(49)) spdlog::info("control: running with SCHED_FIFO priority 49");
   spdlog::info("control: controller {}, posture law {}, topics under /{}", to_string(core.posture().mode()),
                to_string(core.posture().law()), o.common.ros_namespace);
   {
@@ -388,7 +399,7 @@ int ControlService::Impl::run() {
   for (const auto& [kind, n] : rejected_by_kind) rejected += n;
   // Deadline misses up to the last sample received: the misses after a peer's shutdown are not
   // misses of the run. The totals include them.
-  nlohmann::json j = {{"ticks", ticks}, {"invalid_joint_states", invalid_states}, {"repeated_states", repeated_states}, {"ik_failures", core.ik_failures()},
+  nlohmann::json j = {{"ticks", ticks}, {"tick_overruns", tick_overruns}, {"invalid_joint_states", invalid_states}, {"repeated_states", repeated_states}, {"ik_failures", core.ik_failures()},
                             {"joint_state_deadline_missed", js_missed_in_run}, {"imu_deadline_missed", imu_missed_in_run},
                             {"joint_state_deadline_missed_total", js_reader.status().deadline_missed},
                             {"joint_state_samples_lost", js_reader.status().samples_lost}, {"cycles", core.gait().cycles()},

@@ -105,6 +105,7 @@ struct GatewayService::Impl {
   std::uint64_t lockstep_resends = 0;  // states sent again for want of an answer (lockstep)
   std::uint64_t commands = 0, invalid_commands = 0, hw_errors = 0;
   std::uint64_t last_command_seq = 0;  // JointCommand.seq of the newest one used
+  std::int64_t last_command_ns = 0;     // when it was taken (CLOCK_MONOTONIC), for the event log
   std::uint64_t commands_superseded = 0, commands_lost = 0;
   std::uint64_t command_missed_in_run = 0;
   std::uint64_t state_offered_missed_in_run = 0;  // up to the last state written, not the stop
@@ -179,10 +180,13 @@ void GatewayService::Impl::take_commands(double now_wall) {
     const std::uint64_t gap = cmd.seq() - last_command_seq;
     if (gap > taken) {
       commands_lost += gap - taken;
+      if (o.common.event_log != nullptr)
+        o.common.event_log->record("command_lost", cmd_reader.entity()->get_topicdescription()->get_name(), last_command_ns, dds::EventLog::now_ns(), gap - taken);
       spdlog::debug("gateway: {} joint commands lost before seq {}", gap - taken, cmd.seq());
     }
   }
   last_command_seq = cmd.seq();
+  if (o.common.event_log != nullptr) last_command_ns = dds::EventLog::now_ns();
   command_missed_in_run = cmd_reader.status().deadline_missed;  // excludes the shutdown tail
   core.command(q, now_wall);
   answered_seq = cmd.state_seq();
@@ -383,9 +387,7 @@ int GatewayService::Impl::run() {
   publish_state(state);
   RateLoop rate(o.common.period());
   loop = &rate;
-  // Lockstep is paced by messages, not the clock: at real-time priority two runs on one host
-  // starved each other's recorders (all their threads busy at 48-50 on both cores).
-  if (!o.lockstep && RateLoop::try_realtime(50)) spdlog::info("gateway: running with SCHED_FIFO priority 50");
+  rate.set_event_log(o.common.event_log);
   spdlog::info("gateway: backend {} up, {} Hz{}, topics under /{}", hw->name(), 1.0 / T, o.lockstep ? " lockstep" : "",
                o.common.ros_namespace);
   double next_diag = 0.0;

@@ -58,6 +58,7 @@ dds::ContextOptions context_options(const CommonOptions& c) {
   // "r1/control pid 4242": what a gateway names when it sees two joint-command writers.
   std::string ns = c.ros_namespace;
   if (!ns.empty() && ns.front() == '/') ns.erase(0, 1);
+  o.event_log = c.event_log;
   o.participant_name = (ns.empty() ? "" : ns + "/") + (c.identity.empty() ? "hexapod" : c.identity) + " pid " + std::to_string(::getpid());
   if (!c.secure_dir.empty()) o.security = dds::security_files(c.secure_dir, c.identity);
   return o;

@@ -1,12 +1,16 @@
 #include "hexapod/service/rate_loop.hpp"
 
-#include <pthread.h>
-#include <sched.h>
-
 #include <algorithm>
 #include <thread>
 
 namespace hexapod::service {
+
+namespace {
+// steady_clock is CLOCK_MONOTONIC on Linux: the clock every process's event log and the stall probe share.
+std::int64_t ns(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+}
+}  // namespace
 
 RateLoop::RateLoop(std::chrono::nanoseconds period) : period_(period), next_(Clock::now()), cycle_start_(next_) {}
 
@@ -18,13 +22,20 @@ void RateLoop::wait() {
   cycle_start_ = Clock::now();
   const double late_ms = std::chrono::duration<double, std::milli>(cycle_start_ - next_).count();
   wake_late_max_ms_ = std::max(wake_late_max_ms_, late_ms);
-  if (late_ms > std::chrono::duration<double, std::milli>(period_).count()) ++wakes_late_;
+  if (late_ms > std::chrono::duration<double, std::milli>(period_).count()) {
+    ++wakes_late_;
+    if (events_ != nullptr) events_->record("late_wake", "", ns(next_), ns(cycle_start_));
+  }
 }
 
 void RateLoop::work_done() {
-  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - cycle_start_).count();
+  const auto end = Clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(end - cycle_start_).count();
   ++cycles_;
-  if (ms > std::chrono::duration<double, std::milli>(period_).count()) ++overruns_;
+  if (ms > std::chrono::duration<double, std::milli>(period_).count()) {
+    ++overruns_;
+    if (events_ != nullptr) events_->record("overrun", "", ns(cycle_start_), ns(end));
+  }
   sum_ms_ += ms;
   max_ms_ = std::max(max_ms_, ms);
   ++histogram_[std::min<std::size_t>(static_cast<std::size_t>(ms / bin_ms()), histogram_.size() - 1)];
@@ -50,10 +61,5 @@ CycleStats RateLoop::stats() const {
   return s;
 }
 
-bool RateLoop::try_realtime(int priority) {
-  sched_param p{};
-  p.sched_priority = priority;
-  return pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
-}
 
 }  // namespace hexapod::service

@@ -166,6 +166,34 @@ TEST_P(BadConfig, RobotFileThatIsNotYaml) {
   EXPECT_THAT(r.output, HasSubstr(path + ": not valid YAML"));
 }
 
+// The real-time options (docs/stalls.md): a CPU list that cannot be had is a usage error (64) that
+// names the CPUs there are; an event log that cannot be written is a configuration error (2).
+TEST_P(BadConfig, CpuListNamingACpuThisMachineLacks) {
+  const auto r = start({"--cpus", "0,4096"});
+  EXPECT_EQ(r.rc, 64) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("CPU 4096 does not exist (this machine has 0-"));
+}
+
+TEST_P(BadConfig, CpuListThatIsNotAList) {
+  for (const char* bad : {"1-0", "a", "0,,1", "-1"}) {
+    const auto r = start({"--cpus", bad});
+    EXPECT_EQ(r.rc, 64) << bad << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr("--cpus")) << bad;
+  }
+}
+
+TEST_P(BadConfig, RealTimePriorityOutOfRange) {
+  const auto r = start({"--rt-priority", "100"});
+  EXPECT_EQ(r.rc, 64) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--rt-priority"));
+}
+
+TEST_P(BadConfig, EventLogThatCannotBeWritten) {
+  const auto r = start({"--event-log", "/nonexistent-dir/events.jsonl"});
+  EXPECT_EQ(r.rc, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("cannot write the event log /nonexistent-dir/events.jsonl"));
+}
+
 INSTANTIATE_TEST_SUITE_P(Services, BadConfig, ::testing::Values("hexapod_gateway", "hexapod_control"));
 
 // The rule base is the control service's only.

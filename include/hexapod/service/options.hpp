@@ -43,6 +43,7 @@ struct CommonOptions {
   double stats_after = 0.0;         // s; > 0: the summary also counts misses from then on ("window")
   std::string secure_dir;           // DDS-Security files (scripts/make-certs.sh); empty: off
   std::string identity;             // certificate in secure_dir; each main sets its role first
+  dds::EventLog* event_log = nullptr;  // timing events (--event-log of the services), owned by main
 
   std::chrono::nanoseconds period() const {
     return std::chrono::nanoseconds(static_cast<long long>(period_ms * 1e6));

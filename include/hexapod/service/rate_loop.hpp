@@ -1,10 +1,12 @@
 // A fixed-rate loop clock: sleep_until the next period, overruns counted, cycle times kept for
-// statistics, real-time priority tried and degraded gracefully.
+// statistics, (real-time priority: realtime.hpp).
 #pragma once
 
 #include <array>
 #include <chrono>
 #include <cstdint>
+
+#include "hexapod/dds/event_log.hpp"
 
 namespace hexapod::service {
 
@@ -28,8 +30,8 @@ class RateLoop {
   CycleStats stats() const;
   std::chrono::nanoseconds period() const { return period_; }
 
-  // Tries SCHED_FIFO at the given priority; false (and nothing changed) when not permitted.
-  static bool try_realtime(int priority);
+  // Overruns and late wake-ups are also logged with their spans (nullptr: counted only).
+  void set_event_log(dds::EventLog* events) { events_ = events; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -39,6 +41,7 @@ class RateLoop {
   std::uint64_t cycles_ = 0, overruns_ = 0;
   double sum_ms_ = 0.0, max_ms_ = 0.0, wake_late_max_ms_ = 0.0;
   std::uint64_t wakes_late_ = 0;
+  dds::EventLog* events_ = nullptr;
   // Work time in bins of a 200th of the period (0.1 ms at 50 Hz), so the p99 does not saturate at
   // a slower rate; the last bin holds every cycle of a period or more.
   std::array<std::uint32_t, 200> histogram_{};
