@@ -4,3 +4,7 @@ target_include_directories(hexapod_bench_latency INTERFACE "${CMAKE_CURRENT_SOUR
 
 add_executable(bench_dds_pingpong bench_dds_pingpong.cpp)
 target_link_libraries(bench_dds_pingpong PRIVATE hexapod_dds hexapod_bench_latency hexapod_warnings)
+
+# The machine's own stalls, beside the loop benchmark (docs/stalls.md).
+add_executable(hexapod_stall_probe stall_probe.cpp)
+target_link_libraries(hexapod_stall_probe PRIVATE hexapod_service hexapod_warnings)

@@ -5,8 +5,9 @@
 #  2. gateway (loopback) + control at 500 Hz for 10,000 cycles: state -> command round trip
 #     measured by the gateway (send time of each JointState, reception time of the command);
 #  3. the same loop for 60 s at 500 Hz with two monitors attached: deadline misses, lost commands;
-#  4. cyclictest (rt-tests): how late a SCHED_FIFO thread sleeping 2 ms wakes on this machine at
-#     all, DDS aside; a wake-up later than a deadline's slack is a miss no middleware can avoid.
+#  both loop runs with hexapod_stall_probe beside them, every miss, overrun and late wake-up
+#  classified as coinciding with a measured stall of the machine or not (docs/stalls.md;
+#  bench/dds/run_stall_bench.sh does this at 500 Hz and 1 kHz in three configurations).
 # Usage: bench/dds/run_loop_bench.sh [BUILD_DIR] [SOAK_SECONDS]   (default build, 60)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -15,7 +16,7 @@ soak="${2:-60}"
 apps="$build/src/apps"
 out="$(mktemp -d /tmp/hexapod_loop_bench.XXXXXX)"
 export ROS_DOMAIN_ID=$((150 + RANDOM % 50))
-profile=(--profile hexapod_participant_loopback --log-level warn)
+profile=(--profile hexapod_participant_loopback --log-level error)
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }
 trap cleanup EXIT
@@ -25,38 +26,17 @@ echo "== plain ping-pong (10,000 round trips, loopback), back to back and paced 
 "$build/bench/dds/bench_dds_pingpong" --participant loopback --round-trips 10000 --interval-us 2000 --json > "$out/pingpong-paced.json"
 cat "$out/pingpong.json" "$out/pingpong-paced.json"
 
-# $1 seconds of steady state, $2 monitors, $3 tag. Start-up (discovery, the stand and walk
-# commands' participants) takes the first 4 s; --stats-after 4 counts the window after it.
-run_loop() {
-  local secs=$1 monitors=$2 tag=$3
-  pids=()
-  "$apps/hexapod_control" "${profile[@]}" --period-ms 2 --controller fuzzy --duration $((secs + 6)) --stats-after 4 \
-    --summary "$out/$tag-control.json" &
-  pids+=($!)
-  "$apps/hexapod_gateway" "${profile[@]}" --backend loopback --period-ms 2 --duration $((secs + 4)) --stats-after 4 \
-    --summary "$out/$tag-gateway.json" &
-  pids+=($!)
-  for m in $(seq 1 "$monitors"); do
-    "$apps/hexapod_monitor" "${profile[@]}" --period-ms 2 --json --refresh 1 --duration $((secs + 5)) > "$out/$tag-monitor$m.jsonl" &
-    pids+=($!)
-  done
-  sleep 1
-  "$apps/hexapod_cmd" stand "${profile[@]}" > /dev/null
-  "$apps/hexapod_cmd" walk "${profile[@]}" --controller fuzzy > /dev/null
-  for p in "${pids[@]}"; do wait "$p"; done
-  pids=()
-}
-
-echo "== timer wake-up latency, SCHED_FIFO 50, 2 ms interval, 30 s (cyclictest)"
-cyclictest --quiet --priority 50 --interval 2000 --loops 15000 --histogram=10000 > "$out/cyclictest.txt" 2>&1 \
-  || echo "cyclictest failed (rt-tests installed? scripts/setup.sh installs it)" >&2
+# shellcheck source=loop_run.sh
+. "$root/bench/dds/loop_run.sh"
 
 echo "== control loop, 500 Hz, 10,000+ cycles"
-run_loop 20 0 loop
+loop_run "$out" loop 20 2 0 all
 cat "$out/loop-gateway.json"
 echo "== control loop, 500 Hz, ${soak} s, two monitors"
-run_loop "$soak" 2 soak
+loop_run "$out" soak "$soak" 2 2 all
 cat "$out/soak-gateway.json" "$out/soak-control.json"
+echo "== the soak's misses against the machine's stalls"
+cat "$out/soak-attribution.txt"
 for m in 1 2; do tail -n 1 "$out/soak-monitor$m.jsonl" | /usr/bin/python3 -c '
 import json, sys
 t = json.load(sys.stdin)["topics"]
@@ -75,23 +55,10 @@ soak = json.load(open(os.path.join(out, "soak-gateway.json")))
 ctl = json.load(open(os.path.join(out, "soak-control.json")))
 ratio = loop["latency_p50_us"] / case["p50_us"]
 ratio_paced = loop["latency_p50_us"] / paced["p50_us"]
-def cyclictest(path):  # wake-ups later than 1, 2 and 4 ms, and the maximum, from the histogram (us)
-    late, total, worst = {1000: 0, 2000: 0, 4000: 0}, 0, 0
-    for line in open(path):
-        if line.startswith("# Max Latencies:"): worst = int(line.split(":")[1])
-        if line.startswith("# Histogram Overflows:"): overflow = int(line.split(":")[1]); total += overflow; late = {k: v + overflow for k, v in late.items()}
-        parts = line.split()
-        if len(parts) == 2 and parts[0].isdigit():
-            us, n = int(parts[0]), int(parts[1]); total += n
-            for k in late:
-                if us > k: late[k] += n
-    return late, total, worst
-try:
-    late, total, worst = cyclictest(os.path.join(out, "cyclictest.txt"))
-    print(f"\ncyclictest, {total} wake-ups of a SCHED_FIFO thread every 2 ms: later than 1 ms {late[1000]}, 2 ms {late[2000]}, "
-          f"4 ms {late[4000]}; max {worst} us")
-except (OSError, ValueError) as e:
-    print(f"cyclictest: no result ({e})")
+att = json.load(open(os.path.join(out, "soak-attribution.json")))["totals"]
+print(f"\nsoak against the stall probe: {att['events']} misses, overruns and late wake-ups, "
+      f"{att['explained'] + att['touched']} coinciding with a stall, {att['unexplained'] + att['no_gap']} not "
+      f"({att['chance_touched']:.2f} would coincide by chance)")
 print()
 print("| measure | p50 us | p99 us | max us |")
 print("|---|---|---|---|")

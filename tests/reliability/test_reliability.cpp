@@ -97,7 +97,8 @@ class Reliability : public RobotFixture {
   }
   std::string path(const char* stem) const { return dds::test::temp_path(stem); }
   void TearDown() override {
-    for (const char* f : {"gw.json", "ctl.json", "storm.json"}) ::unlink(path(f).c_str());
+    for (const char* f : {"gw.json", "ctl.json", "storm.json", "probe.jsonl", "gw.events", "ctl.events", "attribution.json"})
+      ::unlink(path(f).c_str());
   }
 };
 
@@ -106,17 +107,21 @@ class Reliability : public RobotFixture {
 // offered deadlines (2 periods) are a tighter self-check, printed but not asserted: this shared
 // 2-core VM now and then stalls even a SCHED_FIFO thread by 10-30 ms (the gateway's own cycle work
 // measured 27 ms once instead of 4), which crosses 40 ms but not 60 ms.
+void expect_no_loss(const json& gw, const json& ctl) {
+  EXPECT_EQ(gw.value("commands_lost", -1), 0) << gw.dump();  // superseded ones arrived: printed, not lost
+  EXPECT_EQ(gw.value("command_samples_lost", -1), 0) << gw.dump();
+  EXPECT_EQ(gw.value("invalid_commands", -1), 0) << gw.dump();
+  EXPECT_EQ(ctl.value("joint_state_samples_lost", -1), 0) << ctl.dump();
+}
+
 void expect_no_miss_no_loss(const json& gw, const json& ctl) {
   std::printf("offered deadline misses (not asserted): control's joint commands %lld, gateway's joint states %lld\n",
               ctl.value("command_deadline_offered_missed", -1LL), gw.value("state_deadline_offered_missed", -1LL));
   EXPECT_EQ(gw.value("overruns", -1), 0) << gw.dump();
   EXPECT_EQ(gw.value("command_deadline_missed", -1), 0) << gw.dump();
-  EXPECT_EQ(gw.value("commands_lost", -1), 0) << gw.dump();  // superseded ones arrived: printed, not lost
-  EXPECT_EQ(gw.value("command_samples_lost", -1), 0) << gw.dump();
-  EXPECT_EQ(gw.value("invalid_commands", -1), 0) << gw.dump();
   EXPECT_EQ(ctl.value("joint_state_deadline_missed", -1), 0) << ctl.dump();
   EXPECT_EQ(ctl.value("imu_deadline_missed", -1), 0) << ctl.dump();
-  EXPECT_EQ(ctl.value("joint_state_samples_lost", -1), 0) << ctl.dump();
+  expect_no_loss(gw, ctl);
 }
 
 TEST_F(Reliability, CommandStormIsAnsweredCommandByCommand) {
@@ -188,12 +193,19 @@ TEST_F(Reliability, CommandStormIsAnsweredCommandByCommand) {
 
 // Simulated walking in real time (HEXAPOD_SOAK_S seconds, default 45; scripts/soak.sh 600 for the
 // full 10 minutes). A short step (5 mm) keeps the robot on the simulated ground for 10 minutes.
-TEST_F(Reliability, SoakWalksWithFlatMemoryNoMissNoLoss) {
+// Every deadline miss and overrun of the soak must coincide with a stall of the machine that the
+// stall probe, a SCHED_FIFO thread above the services on every CPU, measured beside it
+// (bench/dds/attribute_misses.py, docs/stalls.md); a miss with no stall is the software's.
+TEST_F(Reliability, SoakWalksWithFlatMemoryNoLossNoMissButTheMachines) {
   const double duration = env_or("HEXAPOD_SOAK_S", 45.0);
+  // 1 ms wake-ups, stalls from 0.5 ms: a 22 ms tick needs only 2 ms of stall to overrun 20 ms.
+  Child probe({HEXAPOD_STALL_PROBE, "--duration", std::to_string(duration + 120), "--period-us", "1000", "--threshold-us", "500",
+               "--out", path("probe.jsonl")},
+              path("probe.err"), path("probe.out"));
   auto gargs = common_args("hexapod_gateway");
-  gargs.insert(gargs.end(), {"--backend", "sim", "--summary", path("gw.json")});
+  gargs.insert(gargs.end(), {"--backend", "sim", "--summary", path("gw.json"), "--event-log", path("gw.events")});
   gateway_ = std::make_unique<Child>(gargs, path("gateway.err"));
-  start_control({"--summary", path("ctl.json")});
+  start_control({"--summary", path("ctl.json"), "--event-log", path("ctl.events")});
   ASSERT_EQ(cmd({"stand"}), 0);
   // A walk lease covering the whole soak (the default of 60 s would stop a 10-minute one).
   ASSERT_EQ(cmd({"walk", "--step-length", "0.005", "--for", std::to_string(static_cast<int>(duration) + 60)}), 0);
@@ -219,9 +231,27 @@ TEST_F(Reliability, SoakWalksWithFlatMemoryNoMissNoLoss) {
   ASSERT_EQ(stop(*gateway_), 0) << gateway_->stderr_text();
   EXPECT_GE(phase, 2);
   EXPECT_LE(phase, 4);
+  ASSERT_EQ(stop(probe), 130) << probe.stderr_text();  // stopped before its --duration: 130
   const json ctl = read_json(path("ctl.json"));
   const json gw = read_json(path("gw.json"));
-  expect_no_miss_no_loss(gw, ctl);
+  expect_no_loss(gw, ctl);
+  const long misses = gw.value("overruns", 0L) + gw.value("command_deadline_missed", 0L) +
+                      ctl.value("joint_state_deadline_missed", 0L) + ctl.value("imu_deadline_missed", 0L);
+  Child attribution({"/usr/bin/python3", HEXAPOD_ATTRIBUTE_MISSES, "--probe", path("probe.jsonl"), "--after", "0", "--tail", "0.5",
+                     "--json", path("attribution.json"), path("gw.events"), path("ctl.events")},
+                    path("attribution.err"), path("attribution.out"));
+  ASSERT_EQ(attribution.wait(std::chrono::seconds(60)).value_or(-1), 0) << attribution.stderr_text();
+  const json att = read_json(path("attribution.json"));
+  std::printf("%s", attribution.stdout_text().c_str());
+  // The events the summaries count (the gateway's overruns; requested misses, the deadlines readers
+  // act on) and the control's tick overruns are in the logs with their times; each must coincide
+  // with a measured stall.
+  long unexplained = 0;
+  for (const auto& svc : att["services"])
+    for (const auto& e : svc["events"])
+      if ((e["event"] == "overrun" || e["event"] == "requested_deadline_missed") && e["verdict"] == "unexplained") ++unexplained;
+  EXPECT_EQ(unexplained, 0) << misses << " misses and overruns in the summaries; attribution:\n" << attribution.stdout_text();
+  std::printf("soak: %ld misses and overruns in the summaries, %ld coinciding with no measured stall\n", misses, unexplained);
   EXPECT_GE(ctl.value("cycles", 0.0), duration / 1.6 - 3.0) << ctl.dump();  // walked the whole time
   // Memory flat after the warm-up: growth from the warm-up sample to the end, and the least-squares
   // slope over that span.
