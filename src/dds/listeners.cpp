@@ -93,8 +93,8 @@ void WriterListener::on_offered_deadline_missed(eprosima::fastdds::dds::DataWrit
   deadline_log_.warn(topic_ + ": offered deadline missed (" + std::to_string(total) + " so far)");
 }
 
-void WriterListener::wrote(eprosima::fastdds::dds::DataWriter* writer, std::int64_t started_ns) {
-  const std::int64_t now = started_ns;
+void WriterListener::writing(eprosima::fastdds::dds::DataWriter* writer) {
+  const std::int64_t now = EventLog::now_ns();
   const std::int64_t last = last_write_ns_.exchange(now);
   if (events_ == nullptr) return;
   std::int64_t deadline = deadline_ns_.load(std::memory_order_relaxed);

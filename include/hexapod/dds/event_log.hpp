@@ -6,6 +6,10 @@
 //   overrun                    a cycle's work took longer than the period: [start, end]
 //   late_wake                  a cycle began more than a period late: [planned, actual]
 //   command_lost               commands never arrived, since the one before: [previous, now]
+//   write_gap                  two writes of a topic further apart than its deadline: [one, next]
+//   input_gap                  joint states reaching the control service over 2 periods apart
+//   offered_deadline_early     Fast DDS reported an offered miss before the deadline had passed
+//                              (not a miss: listeners.cpp says why): [last write, report]
 // The last line, written when the log is destroyed, is {"event":"end","t_ns":...}.
 // Thread-safe; lines are written and flushed as they come (events are rare: a line costs a write).
 #pragma once

@@ -72,9 +72,9 @@ class WriterListener final : public eprosima::fastdds::dds::DataWriterListener {
   explicit WriterListener(std::string topic, EventLog* events = nullptr);
 
   WriterStatus status() const;
-  // After each write: keeps when it started (EventLog::now_ns()), against which a reported offered miss is checked; with an
+  // Before each write: keeps its time, against which a reported offered miss is checked; with an
   // event log, a gap since the last write longer than the deadline is logged as "write_gap".
-  void wrote(eprosima::fastdds::dds::DataWriter* writer, std::int64_t started_ns);
+  void writing(eprosima::fastdds::dds::DataWriter* writer);
 
   void on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter* writer,
                                   const eprosima::fastdds::dds::OfferedDeadlineMissedStatus& status) override;

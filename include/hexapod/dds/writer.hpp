@@ -19,10 +19,8 @@ class Writer {
   // Publishes one sample. False if Fast DDS refused it (no exception: callable from a loop).
   bool write(const T& sample) {
     // DataWriter::write takes void*; it does not modify the sample.
-    const std::int64_t t = EventLog::now_ns();  // before: the deadline counts from the write's start
-    const bool ok = writer_->write(const_cast<T*>(&sample));
-    listener_->wrote(writer_, t);
-    return ok;
+    listener_->writing(writer_);  // before: a report while this write runs is not a miss
+    return writer_->write(const_cast<T*>(&sample));
   }
 
   WriterStatus status() const { return listener_->status(); }
