@@ -134,6 +134,7 @@ def main():
             totals[verdict] += n
             totals["chance_touched"] += n * chance
             svc["events"].append({"event": e["event"], "topic": e["topic"], "t_s": (e["to_ns"] - w0) / 1e9,
+                                  "from_ns": e["from_ns"], "to_ns": e["to_ns"],
                                   "span_ms": span / 1e6, "needs_ms": need / 1e6, "stalled_ms": got / 1e6,
                                   "count": n, "verdict": verdict})
         result["services"].append(svc)

@@ -13,7 +13,7 @@ loop_run() {
   half_us=$(/usr/bin/python3 -c "print(max(50, int($period_ms * 500)))")
   quarter_us=$(/usr/bin/python3 -c "print(max(25, int($period_ms * 250)))")
   pids=()
-  "$build/bench/dds/hexapod_stall_probe" --duration $((secs + 9)) --period-us "$half_us" --threshold-us "$quarter_us" \
+  "$build/bench/dds/hexapod_stall_probe" --duration $((secs + 9)) --period-us "$half_us" --threshold-us "$quarter_us" --allow-normal \
     --out "$out/$tag-probe.jsonl" > /dev/null &
   local probe=$!
   "$apps/hexapod_control" "${profile[@]}" --period-ms "$period_ms" --controller fuzzy --duration $((secs + 6)) \

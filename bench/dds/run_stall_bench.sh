@@ -29,7 +29,7 @@ ncpu=$(nproc)
 
 if [ "${HEXAPOD_SKIP_CALIBRATION:-0}" != 1 ]; then
   echo "== the probe against cyclictest, side by side on every CPU, 20 s, 1 ms period"
-  "$build/bench/dds/hexapod_stall_probe" --duration 20 --period-us 1000 --threshold-us 500 --out "$out/calibration-probe.jsonl" &
+  "$build/bench/dds/hexapod_stall_probe" --duration 20 --period-us 1000 --threshold-us 500 --allow-normal --out "$out/calibration-probe.jsonl" &
   pids+=($!)
   cyclictest --quiet --smp --priority 89 --interval 1000 --duration 20 --histogram=20000 > "$out/calibration-cyclictest.txt" 2>&1 \
     || echo "cyclictest failed (rt-tests installed? scripts/setup.sh installs it)" >&2

@@ -46,11 +46,12 @@ struct Probe {
   std::int64_t max_late_ns = 0;
   std::array<std::uint64_t, 4> over{};  // wake-ups later than 0.5, 1, 2, 4 ms
   std::string error;
+  bool normal = false;  // ran at SCHED_OTHER: SCHED_FIFO refused and --allow-normal given
 };
 
 constexpr std::array<std::int64_t, 4> kOver = {500'000, 1'000'000, 2'000'000, 4'000'000};
 
-void run_probe(Probe& p, int priority, std::int64_t period_ns, std::int64_t threshold_ns, std::int64_t end_ns,
+void run_probe(Probe& p, int priority, bool allow_normal, std::int64_t period_ns, std::int64_t threshold_ns, std::int64_t end_ns,
                const std::atomic<bool>& stop) {
   cpu_set_t set;
   CPU_ZERO(&set);
@@ -63,8 +64,12 @@ void run_probe(Probe& p, int priority, std::int64_t period_ns, std::int64_t thre
     sched_param sp{};
     sp.sched_priority = priority;
     if (const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); rc != 0) {
-      p.error = "SCHED_FIFO " + std::to_string(priority) + " refused: " + std::strerror(rc) + " (run as root or with CAP_SYS_NICE, or --priority 0)";
-      return;
+      if (!allow_normal) {
+        p.error = "SCHED_FIFO " + std::to_string(priority) + " refused: " + std::strerror(rc) +
+                  " (run as root or with CAP_SYS_NICE, or --priority 0, or --allow-normal)";
+        return;
+      }
+      p.normal = true;
     }
   }
   std::int64_t next = now_ns() + period_ns;
@@ -94,7 +99,7 @@ int main(int argc, char** argv) {
   double duration = 60.0;
   int period_us = 1000, threshold_us = 500, priority = 90;
   std::string cpus, out;
-  bool lock = true;
+  bool lock = true, allow_normal = false;
   app.add_option("--duration", duration, "s to run (SIGINT/SIGTERM stop it sooner)")->capture_default_str()->check(CLI::Range(0.01, 86400.0));
   app.add_option("--period-us", period_us, "Wake-up period, us: a stall shorter than this can fall between two wake-ups unseen")
       ->capture_default_str()->check(CLI::Range(50, 1'000'000));
@@ -102,6 +107,8 @@ int main(int argc, char** argv) {
   app.add_option("--priority", priority, "SCHED_FIFO priority, above the services' 49-50; 0: normal scheduling")->capture_default_str()->check(CLI::Range(0, 99));
   app.add_option("--cpus", cpus, "CPUs to probe, e.g. 0,1 [default: every CPU this process may use]");
   app.add_option("--out", out, "JSON lines: a start line, one line per stall, an end line with counts")->required();
+  app.add_flag("--allow-normal", allow_normal, "Where SCHED_FIFO is refused, probe at normal scheduling (then it also sees "
+                                               "contention, not only the machine); the output's sched says which");
   app.add_flag("!--no-mlockall", lock, "Do not lock memory (a page fault of the probe's own would count as a stall)");
   try {
     app.parse(argc, argv);
@@ -129,9 +136,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hexapod_stall_probe: cannot write %s: %s\n", out.c_str(), std::strerror(errno));
     return 2;
   }
-  if (lock && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-    std::fprintf(stderr, "hexapod_stall_probe: mlockall: %s (give CAP_IPC_LOCK, or --no-mlockall)\n", std::strerror(errno));
-    return 2;
+  if (lock) {
+    std::string why;
+    const bool can = hexapod::service::can_lock_all_memory(&why);
+    if (can && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) why = std::string("mlockall: ") + std::strerror(errno);
+    if (!can || !why.empty()) {
+      if (!allow_normal) {
+        std::fprintf(stderr, "hexapod_stall_probe: cannot lock memory: %s (or --no-mlockall)\n", why.c_str());
+        return 2;
+      }
+      std::fprintf(stderr, "hexapod_stall_probe: memory not locked: %s\n", why.c_str());
+    }
   }
   // SIGINT/SIGTERM are taken by this thread only; the probes never see them.
   sigset_t sigs;
@@ -149,7 +164,7 @@ int main(int argc, char** argv) {
   std::atomic<bool> stop{false};
   const std::int64_t start = now_ns(), end = start + static_cast<std::int64_t>(duration * 1e9);
   std::vector<std::thread> threads;
-  for (auto& p : probes) threads.emplace_back(run_probe, std::ref(p), priority, period_ns, threshold_ns, end, std::cref(stop));
+  for (auto& p : probes) threads.emplace_back(run_probe, std::ref(p), priority, allow_normal, period_ns, threshold_ns, end, std::cref(stop));
   bool interrupted = false;
   for (;;) {
     const std::int64_t left = end - now_ns();
@@ -169,9 +184,13 @@ int main(int argc, char** argv) {
   int rc = interrupted ? 130 : 0;
   std::string cpus_json;
   for (const auto& p : probes) cpus_json += (cpus_json.empty() ? "" : ",") + std::to_string(p.cpu);
+  const bool normal = std::any_of(probes.begin(), probes.end(), [](const Probe& p) { return p.normal; });
+  const std::string sched = priority == 0 ? "SCHED_OTHER"
+                            : normal     ? "SCHED_OTHER (SCHED_FIFO " + std::to_string(priority) + " refused)"
+                                         : "SCHED_FIFO " + std::to_string(priority);
+  if (normal) std::fprintf(stderr, "hexapod_stall_probe: %s: it sees the CPUs' contention too, not only the machine\n", sched.c_str());
   std::fprintf(f, "{\"event\":\"start\",\"t_ns\":%lld,\"period_us\":%d,\"threshold_us\":%d,\"cpus\":[%s],\"sched\":\"%s\"}\n",
-               static_cast<long long>(start), period_us, threshold_us, cpus_json.c_str(),
-               priority > 0 ? ("SCHED_FIFO " + std::to_string(priority)).c_str() : "SCHED_OTHER");
+               static_cast<long long>(start), period_us, threshold_us, cpus_json.c_str(), sched.c_str());
   for (const auto& p : probes)
     for (const auto& s : p.stalls)
       std::fprintf(f, "{\"event\":\"stall\",\"cpu\":%d,\"from_ns\":%lld,\"to_ns\":%lld}\n", p.cpu, static_cast<long long>(s.from_ns),

@@ -4,11 +4,13 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
@@ -75,6 +77,23 @@ std::string RealtimeState::cpus_json() const {
   return s + "]";
 }
 
+bool can_lock_all_memory(std::string* why) {
+  rlimit lim{};
+  if (getrlimit(RLIMIT_MEMLOCK, &lim) == 0 && lim.rlim_cur == RLIM_INFINITY) return true;
+  // CAP_IPC_LOCK (bit 14 of the effective set) lifts the limit.
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("CapEff:", 0) != 0) continue;
+    const unsigned long long caps = std::stoull(line.substr(7), nullptr, 16);
+    if ((caps >> 14) & 1ULL) return true;
+  }
+  if (why != nullptr)
+    *why = "the locked-memory limit is " + std::to_string(lim.rlim_cur / 1024) +
+           " KiB and the process lacks CAP_IPC_LOCK; a service locks 0.4-0.9 GB (docs/stalls.md): raise the limit "
+           "(ulimit -l unlimited, LimitMEMLOCK=infinity) or give CAP_IPC_LOCK";
+  return false;
+}
+
 namespace {
 
 [[gnu::noinline]] void touch_stack(int kib) {
@@ -106,6 +125,7 @@ RealtimeState apply_realtime(const RealtimeOptions& o, int default_priority, boo
       throw std::runtime_error("--cpus " + o.cpus + ": " + std::strerror(rc) + " (are these CPUs in this container's cpuset?)");
   }
   if (o.lock_memory) {
+    if (std::string why; !can_lock_all_memory(&why)) throw std::runtime_error("--mlockall: " + why);
     if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
       throw std::runtime_error(std::string("--mlockall: ") + std::strerror(errno) +
                                " (raise the locked-memory limit, ulimit -l unlimited, or give CAP_IPC_LOCK)");

@@ -51,6 +51,23 @@ class StallProbe(unittest.TestCase):
                                capture_output=True, text=True, timeout=10)
             self.assertEqual(r.returncode, 64, (args, r.stderr))
 
+    def test_without_the_privileges_it_says_what_to_give_or_runs_at_normal_scheduling(self):
+        # As a user without CAP_SYS_NICE and CAP_IPC_LOCK: setpriv drops them from this root process.
+        drop = ["/usr/bin/setpriv", "--inh-caps=-sys_nice,-ipc_lock", "--bounding-set=-sys_nice,-ipc_lock"]
+        out = tempfile.mktemp(prefix="hexapod_probe_", suffix=".jsonl")
+        r = subprocess.run(drop + [PROBE, "--duration", "0.2", "--out", out], capture_output=True, text=True, timeout=10)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("cannot lock memory: the locked-memory limit is", r.stderr)
+        self.assertIn("CAP_IPC_LOCK", r.stderr)
+        r = subprocess.run(drop + [PROBE, "--duration", "0.2", "--no-mlockall", "--out", out], capture_output=True, text=True, timeout=10)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("SCHED_FIFO 90 refused", r.stderr)
+        r = subprocess.run(drop + [PROBE, "--duration", "0.2", "--allow-normal", "--out", out], capture_output=True, text=True, timeout=10)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(out) as f:
+            self.assertEqual(json.loads(f.readline())["sched"], "SCHED_OTHER (SCHED_FIFO 90 refused)")
+        os.remove(out)
+
     def test_an_unwritable_file_is_a_configuration_error(self):
         r = subprocess.run([PROBE, "--duration", "0.1", "--out", "/nonexistent-dir/p.jsonl"], capture_output=True, text=True, timeout=10)
         self.assertEqual(r.returncode, 2)

@@ -188,6 +188,17 @@ TEST_P(BadConfig, RealTimePriorityOutOfRange) {
   EXPECT_THAT(r.output, HasSubstr("--rt-priority"));
 }
 
+// Without CAP_IPC_LOCK and under the default 8 MiB limit, mlockall would succeed and a later
+// allocation fail: the service refuses at start instead, naming the limit and the fix.
+TEST_P(BadConfig, MlockallWithALockedMemoryLimitTooLow) {
+  std::vector<std::string> a{"/usr/bin/setpriv", "--inh-caps=-ipc_lock", "--bounding-set=-ipc_lock", "/usr/bin/prlimit", "--memlock=8388608", "--",
+                             std::string(HEXAPOD_BIN_DIR) + "/" + GetParam(), "--profile", "hexapod_participant_loopback",
+                             "--duration", "20", "--mlockall"};
+  const auto r = run(a, seconds(15));
+  EXPECT_EQ(r.rc, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--mlockall: the locked-memory limit is 8192 KiB and the process lacks CAP_IPC_LOCK"));
+}
+
 TEST_P(BadConfig, EventLogThatCannotBeWritten) {
   const auto r = start({"--event-log", "/nonexistent-dir/events.jsonl"});
   EXPECT_EQ(r.rc, 2) << r.output;

@@ -200,7 +200,7 @@ TEST_F(Reliability, SoakWalksWithFlatMemoryNoLossNoMissButTheMachines) {
   const double duration = env_or("HEXAPOD_SOAK_S", 45.0);
   // 1 ms wake-ups, stalls from 0.5 ms: a 22 ms tick needs only 2 ms of stall to overrun 20 ms.
   Child probe({HEXAPOD_STALL_PROBE, "--duration", std::to_string(duration + 120), "--period-us", "1000", "--threshold-us", "500",
-               "--out", path("probe.jsonl")},
+               "--allow-normal", "--out", path("probe.jsonl")},
               path("probe.err"), path("probe.out"));
   auto gargs = common_args("hexapod_gateway");
   gargs.insert(gargs.end(), {"--backend", "sim", "--summary", path("gw.json"), "--event-log", path("gw.events")});

@@ -30,6 +30,11 @@ void check_realtime_options(const RealtimeOptions& o);
 // machine does not have, an empty or reversed range).
 std::vector<int> parse_cpu_list(const std::string& text);
 
+// Whether mlockall(MCL_CURRENT | MCL_FUTURE) can hold whatever the process maps later: the
+// locked-memory limit is unlimited, or the process has CAP_IPC_LOCK. Otherwise a later allocation
+// past the limit would fail (a crash, not a slow page); *why says which limit and the fix.
+bool can_lock_all_memory(std::string* why);
+
 // What apply_realtime() got: the scheduling and CPUs actually in force.
 struct RealtimeState {
   std::string sched;        // "SCHED_FIFO 50" or "SCHED_OTHER"
