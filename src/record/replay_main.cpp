@@ -1,5 +1,6 @@
 // hexapod_replay: republishes a hexapod_record MCAP file on DDS at the recorded pace (or --rate),
 // once or --loop, with each topic's recorded writer profile.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -27,6 +28,9 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate, "Playback speed, 1 = as recorded")->check(CLI::Range(0.01, 100.0))->capture_default_str();
   app.add_option("--wait-for-readers", wait_s, "Seconds to wait for a subscriber on every topic before playing (0: start at once)")
       ->check(CLI::Range(0.0, 3600.0))->capture_default_str();
+  std::vector<std::string> wait_topics;
+  app.add_option("--wait-topics", wait_topics, "Wait for subscribers on these topics only (ROS names, e.g. /hexapod/joint_states), "
+                                               "not on every topic")->delimiter(',');
   app.add_flag("--loop", loop, "Play again from the start until SIGINT/SIGTERM or --duration");
   if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
   try {
@@ -55,8 +59,18 @@ int main(int argc, char** argv) {
   bool truncated = false;
   try {
     hexapod::record::Replayer replayer(context_options(common), file);
-    if (wait_s > 0.0 && !replayer.wait_for_readers(std::chrono::milliseconds(static_cast<long>(wait_s * 1000)), stop))
-      std::fprintf(stderr, "hexapod_replay: not every topic has a subscriber after %.1f s, playing anyway\n", wait_s);
+    for (const auto& t : wait_topics) {
+      const auto counts = replayer.counts();
+      if (std::none_of(counts.begin(), counts.end(), [&](const hexapod::record::ReplayCount& c) { return c.topic == t; })) {
+        std::string have;
+        for (const auto& c : counts) have += (have.empty() ? "" : ", ") + c.topic;
+        std::fprintf(stderr, "hexapod_replay: --wait-topics: %s is not in %s (it has %s)\n", t.c_str(), file.c_str(), have.c_str());
+        return kExitUsage;
+      }
+    }
+    if (wait_s > 0.0 && !replayer.wait_for_readers(std::chrono::milliseconds(static_cast<long>(wait_s * 1000)), stop, wait_topics))
+      std::fprintf(stderr, "hexapod_replay: not every %s has a subscriber after %.1f s, playing anyway\n",
+                   wait_topics.empty() ? "topic" : "topic of --wait-topics", wait_s);
     do {
       truncated = !replayer.play(rate, stop) || truncated;
     } while (loop && !stop);

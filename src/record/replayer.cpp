@@ -131,10 +131,12 @@ bool Replayer::play(double rate, const std::atomic<bool>& stop) {
   return !reader.status().truncated;
 }
 
-bool Replayer::wait_for_readers(std::chrono::milliseconds timeout, const std::atomic<bool>& stop) const {
+bool Replayer::wait_for_readers(std::chrono::milliseconds timeout, const std::atomic<bool>& stop,
+                                const std::vector<std::string>& only) const {
+  const auto wanted = [&](const Channel& c) { return only.empty() || std::find(only.begin(), only.end(), c.count.topic) != only.end(); };
   for (const auto end = std::chrono::steady_clock::now() + timeout; !stop && std::chrono::steady_clock::now() < end;) {
     bool all = true;
-    for (const auto& c : channels_) all = all && c->matched_readers() > 0;
+    for (const auto& c : channels_) all = all && (!wanted(*c) || c->matched_readers() > 0);
     if (all) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

@@ -330,7 +330,8 @@ TEST(Profiles, GiveTheDocumentedQos) {
       EXPECT_EQ(rq.deadline().period, infinite);
     } else {
       EXPECT_EQ(wq.deadline().period.to_ns(), e.writer_deadline.count());
-      EXPECT_EQ(rq.deadline().period.to_ns(), e.reader_deadline.count());
+      // Readers ask 1 ms - 1 ns more, for Fast DDS's whole-millisecond timer (context.cpp).
+      EXPECT_EQ(rq.deadline().period.to_ns(), e.reader_deadline.count() + 999'999);
     }
     EXPECT_EQ(wq.liveliness().kind, eprosima::fastdds::dds::AUTOMATIC_LIVELINESS_QOS);
     EXPECT_EQ(wq.liveliness().lease_duration, infinite);
@@ -357,7 +358,7 @@ TEST(Profiles, DeadlineScaleMultipliesOnlyTheDeadline) {
   auto w = context.create_writer<sensor_msgs::msg::JointState>(hd::topics::kJointStates, hd::profiles::kSensorStream.writer);
   auto r = context.create_reader<sensor_msgs::msg::JointState>(hd::topics::kJointStates, hd::profiles::kSensorStream.reader);
   EXPECT_EQ(w.entity()->get_qos().deadline().period.to_ns(), 4'000'000);
-  EXPECT_EQ(r.entity()->get_qos().deadline().period.to_ns(), 6'000'000);
+  EXPECT_EQ(r.entity()->get_qos().deadline().period.to_ns(), 6'000'000 + 999'999);  // see GiveTheDocumentedQos
   EXPECT_EQ(w.entity()->get_qos().reliability().kind, RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(r.entity()->get_qos().reliability().kind, BEST_EFFORT_RELIABILITY_QOS);
   EXPECT_EQ(r.entity()->get_qos().history().depth, 1);

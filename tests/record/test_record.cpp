@@ -107,9 +107,10 @@ TEST_F(Record, AReplayedRecordingReachesTheMonitorAtTheRecordedRates) {
   auto margs = common_args("hexapod_monitor");
   margs.insert(margs.end(), {"--json", "--refresh", "1", "--duration", "10"});
   Child monitor(margs, dds::test::temp_path("monitor.err"), dds::test::temp_path("monitor.out"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the monitor's readers up
+  // The replay plays once the monitor reads joint_states: the topic counted below has no history
+  // for a late joiner, and under ctest -j2 discovery took longer than the default 2 s wait.
   auto rargs = common_args("hexapod_replay");
-  rargs.push_back(file);
+  rargs.insert(rargs.end(), {"--wait-topics", "/hexapod/joint_states", "--wait-for-readers", "15", file});
   Child replay(rargs, dds::test::temp_path("replay.err"));
   EXPECT_EQ(replay.wait(std::chrono::seconds(20)).value_or(-1), 0) << replay.stderr_text();
   ASSERT_EQ(monitor.wait(std::chrono::seconds(15)).value_or(-1), 0) << monitor.stderr_text();
@@ -134,6 +135,13 @@ TEST_F(Record, AReplayedRecordingReachesTheMonitorAtTheRecordedRates) {
   for (const auto& t : s["topics"])
     if (t["topic"] == "/hexapod/joint_states") recorded = t["written"];
   EXPECT_GE(points.back().second, 0.95 * static_cast<double>(recorded)) << replay.stderr_text();
+  // A topic to wait for that the recording lacks is a usage error naming the ones it has.
+  auto bad = common_args("hexapod_replay");
+  bad.insert(bad.end(), {"--wait-topics", "/hexapod/no_such_topic", file});
+  Child refused(bad, dds::test::temp_path("replay_bad.err"));
+  EXPECT_EQ(refused.wait(std::chrono::seconds(20)).value_or(-1), 64);
+  EXPECT_NE(refused.stderr_text().find("/hexapod/no_such_topic is not in"), std::string::npos) << refused.stderr_text();
+  EXPECT_NE(refused.stderr_text().find("/hexapod/joint_states"), std::string::npos) << refused.stderr_text();
   ::unlink(file.c_str());
 }
 

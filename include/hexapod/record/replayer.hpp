@@ -32,9 +32,11 @@ class Replayer {
   // Plays the file once from the start; stops early when `stop` is set. rate > 0 (1: recorded pace).
   // Returns false when the file turned out truncated (what it held was played).
   bool play(double rate, const std::atomic<bool>& stop);
-  // Waits until every channel has a reader (up to `timeout`): the best-effort topics have no
+  // Waits until every channel has a reader (up to `timeout`), or only the channels of the topics
+  // named in `only` (their ROS names, as counts() gives them): the best-effort topics have no
   // history for a late joiner. False when some channel had none by then.
-  bool wait_for_readers(std::chrono::milliseconds timeout, const std::atomic<bool>& stop) const;
+  bool wait_for_readers(std::chrono::milliseconds timeout, const std::atomic<bool>& stop,
+                        const std::vector<std::string>& only = {}) const;
   std::vector<ReplayCount> counts() const;
 
   struct Channel;  // a typed writer (replayer.cpp)
