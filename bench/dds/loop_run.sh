@@ -2,7 +2,8 @@
 #   loop_run OUT TAG SECS PERIOD_MS MONITORS MONITOR_CPUS [SERVICE_ARG ...]
 # gateway (loopback) + control (fuzzy) at PERIOD_MS, MONITORS monitors (pinned to MONITOR_CPUS
 # unless it is "all"), SECS of steady state after a 4 s start-up, hexapod_stall_probe on every CPU
-# for the whole run, waking every half period and recording wake-ups over a quarter period late.
+# for the whole run, waking every half period and recording wake-ups over a quarter period late
+# (HEXAPOD_PROBE_THRESHOLD_US overrides that threshold).
 # Writes OUT/TAG-{gateway,control}.{json,events}, OUT/TAG-probe.jsonl, OUT/TAG-monitorK.jsonl and
 # OUT/TAG-attribution.{txt,json}.
 # Needs: build, apps, profile (array), pids (array) set by the caller.
@@ -11,7 +12,7 @@ loop_run() {
   shift 6
   local half_us quarter_us
   half_us=$(/usr/bin/python3 -c "print(max(50, int($period_ms * 500)))")
-  quarter_us=$(/usr/bin/python3 -c "print(max(25, int($period_ms * 250)))")
+  quarter_us=${HEXAPOD_PROBE_THRESHOLD_US:-$(/usr/bin/python3 -c "print(max(25, int($period_ms * 250)))")}
   pids=()
   "$build/bench/dds/hexapod_stall_probe" --duration $((secs + 9)) --period-us "$half_us" --threshold-us "$quarter_us" --allow-normal \
     --out "$out/$tag-probe.jsonl" > /dev/null &
