@@ -69,9 +69,15 @@ McapRecorder::McapRecorder(const dds::ContextOptions& options, mcap::Writer& out
     if (ros.rfind("rt", 0) == 0) ros.erase(0, 2);  // "rt/hexapod/imu" -> "/hexapod/imu"
     raw->count.topic = ros;
     raw->count.type = type_name;
-    const std::uint16_t schema = out_.add_schema(type_name, "ros2idl", ros2idl_schema(idl_dir, type_name));
-    // The robot's writer profile of the topic: hexapod_replay publishes with it.
-    raw->channel = out_.add_channel(schema, ros, "cdr", {{"dds_writer_profile", std::string(writer_profile)}});
+    {
+      // Under the lock: the readers made for earlier topics are live, and their listener threads
+      // write messages into the same chunk these records go into (a race that once left a chunk
+      // with a zero opcode under ctest -j2).
+      std::lock_guard<std::mutex> lock(mutex_);
+      const std::uint16_t schema = out_.add_schema(type_name, "ros2idl", ros2idl_schema(idl_dir, type_name));
+      // The robot's writer profile of the topic: hexapod_replay publishes with it.
+      raw->channel = out_.add_channel(schema, ros, "cdr", {{"dds_writer_profile", std::string(writer_profile)}});
+    }
     raw->on_data = [this](Typed<T>& s) {
       s.samples.clear();
       s.reader->take_all(s.samples);
@@ -109,7 +115,10 @@ McapRecorder::McapRecorder(const dds::ContextOptions& options, mcap::Writer& out
     callbacks.on_writer_matched = [raw](const eprosima::fastrtps::rtps::GUID_t&, bool matched) {
       if (matched) spdlog::info("hexapod_record: {}: a writer matched", raw->count.topic);
     };
-    topics_.push_back(std::move(topic));
+    {
+      std::lock_guard<std::mutex> lock(mutex_);  // counts() reads topics_ under it
+      topics_.push_back(std::move(topic));
+    }
     raw->reader.emplace(ctx.create_reader<T>(ros_name, profile, std::move(callbacks)));
     raw->ready.store(true, std::memory_order_release);
     raw->drain();  // what arrived before the flag
