@@ -220,6 +220,14 @@ brun hexapod-healthcheck || fail "hexapod-healthcheck reports the running gatewa
 phase "stand and walk accepted"
 host_tool hexapod_cmd stand --timeout 30 || fail "hexapod_cmd stand was not accepted (exit $?)"
 host_tool hexapod_cmd walk --timeout 30 || fail "hexapod_cmd walk was not accepted (exit $?)"
-view="$(host_tool hexapod_monitor --json --duration 3 --refresh 3 2> "$work/monitor.log" | tail -n 1)"
-check_view "$view" step2,step3,step4 || fail "the robot is not walking after the accepted walk"
+# Each hexapod_monitor run is a new participant: it finds a peer that missed its first
+# announcements only at the peer's next one (Fast DDS announces every 3 s), so a 3 s view once saw
+# the gateway and not the control service. Views of 5 s, until one shows the walk (at most 4).
+walking=""
+for attempt in 1 2 3 4; do
+  view="$(host_tool hexapod_monitor --json --duration 5 --refresh 5 2> "$work/monitor.log" | tail -n 1)"
+  if check_view "$view" step2,step3,step4 > "$work/check.txt" 2>&1; then walking=yes; break; fi
+done
+cat "$work/check.txt"
+[ -n "$walking" ] || fail "the robot is not walking after the accepted walk (4 views of 5 s)"
 phase ""
