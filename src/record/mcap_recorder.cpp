@@ -79,9 +79,11 @@ McapRecorder::McapRecorder(const dds::ContextOptions& options, mcap::Writer& out
       raw->channel = out_.add_channel(schema, ros, "cdr", {{"dds_writer_profile", std::string(writer_profile)}});
     }
     raw->on_data = [this](Typed<T>& s) {
+      // Under the lock from the take on: two receive threads may drain one topic at once, and
+      // s.samples is the topic's own buffer.
+      std::lock_guard<std::mutex> lock(mutex_);
       s.samples.clear();
       s.reader->take_all(s.samples);
-      std::lock_guard<std::mutex> lock(mutex_);
       if (stopped_) return;
       for (auto& sample : s.samples) {
         const auto& id = sample.info.sample_identity;
