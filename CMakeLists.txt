@@ -39,7 +39,7 @@ if(HEXAPOD_FUZZERS)
   # Every library the fuzzers link is compiled with the fuzzer's coverage and the sanitizers.
   add_compile_options(-g -O1 -fno-omit-frame-pointer -fno-sanitize-recover=all -fsanitize=fuzzer-no-link,address,undefined)
   add_link_options(-fsanitize=address,undefined)
-  foreach(area core servo hw protocol emulator)
+  foreach(area core servo hw protocol emulator msgs dds)
     add_subdirectory(src/${area})
   endforeach()
   add_subdirectory(fuzz)

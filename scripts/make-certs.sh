@@ -229,7 +229,7 @@ sign() {  # sign XML P7S: S/MIME signed by the permissions CA itself
 for id in $IDENTITIES; do
   case "$id" in
     gateway) permissions gateway "joint_states imu diagnostics sim_truth" "joint_commands gait_state" ;;
-    control) permissions control "joint_commands stability gait_state" "joint_states imu gait_command cmd_vel diagnostics" ;;
+    control) permissions control "joint_commands stability gait_state diagnostics" "joint_states imu gait_command cmd_vel diagnostics" ;;
     monitor) permissions monitor "" "$ALL_TOPICS" ;;
     operator) permissions operator "gait_command cmd_vel" "$ALL_TOPICS" ;;
     state_publisher) permissions state_publisher "$VIEW_TOPICS" "joint_states imu stability" ;;

@@ -11,7 +11,7 @@ BUILD_DIR="${BUILD_DIR:-$ROOT/build-fuzz}"
 FUZZ_SECONDS="${FUZZ_SECONDS:-30}"
 CXX_BIN="${FUZZ_CXX:-clang++-14}"
 TARGETS=("$@")
-if [ ${#TARGETS[@]} -eq 0 ]; then TARGETS=(status_parser wit_parser); fi
+if [ ${#TARGETS[@]} -eq 0 ]; then TARGETS=(status_parser wit_parser cdr_types); fi
 
 command -v "$CXX_BIN" >/dev/null || { echo "run-fuzzers: $CXX_BIN not found (apt-get install clang-14 libclang-rt-14-dev)" >&2; exit 2; }
 # A build directory configured from another source folder (fuzz/ was its own project once) is redone.

@@ -16,6 +16,7 @@
 #include "hexapod/core/model.hpp"
 #include "hexapod/service/monitor.hpp"
 #include "hexapod/service/options.hpp"
+#include "hexapod/service/rejections.hpp"
 #include "hexapod/dds/signal_watcher.hpp"
 
 namespace {
@@ -171,6 +172,7 @@ int main(int argc, char** argv) {
     auto print_json = [&](std::chrono::steady_clock::time_point at) {
       nlohmann::json j = st.to_json();
       j["elapsed_s"] = std::chrono::duration<double>(at - t0).count();
+      j["samples_rejected"] = rejections_json(ctx.rejections());
       std::printf("%s\n", j.dump().c_str());
     };
     int rc = kExitOk;
@@ -254,6 +256,7 @@ int main(int argc, char** argv) {
         auto status = [](TopicStats& ts, const dds::ReaderStatus& rs) {
           ts.deadline_missed = rs.deadline_missed;
           ts.lost = rs.samples_lost;
+          ts.rejected = rs.samples_rejected;
           ts.matched = rs.matched_writers;
         };
         status(st.joint_states, js.status());

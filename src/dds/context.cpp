@@ -1,4 +1,5 @@
 #include "hexapod/dds/context.hpp"
+#include "hexapod/dds/fastdds_log.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -78,6 +79,7 @@ bool load_profiles_once(DomainParticipantFactory* factory, const std::string& fi
 }  // namespace
 
 Context::Context(ContextOptions options) : options_(std::move(options)) {
+  install_fastdds_log();
   if (!std::isfinite(options_.deadline_scale) || options_.deadline_scale <= 0.0) {
     throw DdsError("deadline scale must be a finite number > 0, got " + std::to_string(options_.deadline_scale));
   }
@@ -175,6 +177,15 @@ std::string Context::why_no_entity(std::string_view action, const std::string& t
 }
 
 std::string Context::topic_name(std::string_view ros_name) const { return ros_topic(options_.ros_namespace, ros_name); }
+
+std::vector<WriterRejections> Context::rejections() const {
+  std::vector<WriterRejections> out;
+  for (const auto& l : reader_listeners_) {
+    auto r = l->rejections();
+    out.insert(out.end(), r.begin(), r.end());
+  }
+  return out;
+}
 
 eprosima::fastdds::dds::Topic* Context::topic_for(std::string_view ros_name, eprosima::fastdds::dds::TypeSupport type) {
   const std::string name = topic_name(ros_name);

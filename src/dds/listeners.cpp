@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <sstream>
 #include <utility>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -27,7 +28,41 @@ ReaderStatus ReaderListener::status() const {
   s.deadline_missed = deadline_missed_.load();
   s.samples_lost = samples_lost_.load();
   s.matched_writers = matched_.load();
+  s.samples_rejected = rejected_.load();
   return s;
+}
+
+void ReaderListener::rejected(const eprosima::fastrtps::rtps::GUID_t& writer, Rejection why) {
+  const auto total = rejected_.fetch_add(1) + 1;
+  std::string who;
+  std::uint64_t from_writer = 0;
+  {
+    std::lock_guard<std::mutex> lock(rejections_mutex_);
+    auto [it, first] = rejections_.try_emplace(writer);
+    WriterRejections& w = it->second;
+    if (first) {
+      std::ostringstream guid;
+      guid << writer;
+      w.topic = topic_;
+      w.writer = guid.str();
+      if (names_) w.participant = names_(writer.guidPrefix);
+    }
+    w.count += 1;
+    w.by_kind[static_cast<int>(why)] += 1;
+    w.last = why;
+    from_writer = w.count;
+    who = w.participant.empty() ? w.writer : w.writer + " ('" + w.participant + "')";
+  }
+  rejection_log_.warn(topic_ + ": dropped a malformed sample from writer " + who + ": " + describe(why) + " (" +
+                      std::to_string(from_writer) + " from this writer, " + std::to_string(total) + " on the topic)");
+}
+
+std::vector<WriterRejections> ReaderListener::rejections() const {
+  std::lock_guard<std::mutex> lock(rejections_mutex_);
+  std::vector<WriterRejections> out;
+  out.reserve(rejections_.size());
+  for (const auto& [guid, w] : rejections_) out.push_back(w);
+  return out;
 }
 
 void ReaderListener::on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,

@@ -48,6 +48,7 @@ struct Typed final : McapRecorder::Topic {
   PubSub type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload{4096};
   std::vector<dds::Sample<T>> samples;
+  std::vector<std::pair<std::size_t, eprosima::fastrtps::rtps::SampleIdentity>> rejected;
   void drain() override {
     if (ready.load(std::memory_order_acquire)) on_data(*this);
   }
@@ -83,10 +84,9 @@ McapRecorder::McapRecorder(const dds::ContextOptions& options, mcap::Writer& out
       // s.samples is the topic's own buffer.
       std::lock_guard<std::mutex> lock(mutex_);
       s.samples.clear();
-      s.reader->take_all(s.samples);
-      if (stopped_) return;
-      for (auto& sample : s.samples) {
-        const auto& id = sample.info.sample_identity;
+      // Sequence numbers in arrival order, rejected samples included: a dropped malformed sample
+      // is counted as rejected, not as a gap.
+      const auto sequence = [&s](const eprosima::fastrtps::rtps::SampleIdentity& id) {
         const std::uint64_t seq = id.sequence_number().to64long();
         auto [it, first] = s.last_seq.try_emplace(id.writer_guid(), seq);
         if (first) {
@@ -95,6 +95,19 @@ McapRecorder::McapRecorder(const dds::ContextOptions& options, mcap::Writer& out
           if (seq > it->second + 1) s.count.lost += seq - it->second - 1;
           it->second = seq;
         }
+      };
+      s.rejected.clear();  // each with the number of valid samples taken before it
+      s.reader->take_all(s.samples, [&s](const eprosima::fastrtps::rtps::SampleIdentity& id) {
+        s.rejected.emplace_back(s.samples.size(), id);
+      });
+      s.count.rejected += s.rejected.size();
+      if (stopped_) return;
+      std::size_t r = 0;
+      for (std::size_t i = 0; i <= s.samples.size(); ++i) {
+        for (; r < s.rejected.size() && s.rejected[r].first == i; ++r) sequence(s.rejected[r].second);
+        if (i == s.samples.size()) break;
+        auto& sample = s.samples[i];
+        sequence(sample.info.sample_identity);
         if (!error_.empty()) continue;
         const std::uint32_t size = s.type.getSerializedSizeProvider(&sample.data)();
         if (s.payload.max_size < size) s.payload.reserve(size);
@@ -104,6 +117,7 @@ McapRecorder::McapRecorder(const dds::ContextOptions& options, mcap::Writer& out
         }
         const std::uint64_t log_time = ns(sample.info.reception_timestamp);
         try {
+          const std::uint64_t seq = sample.info.sample_identity.sequence_number().to64long();
           out_.write(s.channel, static_cast<std::uint32_t>(seq), log_time != 0 ? log_time : now_ns(),
                      ns(sample.info.source_timestamp), s.payload.data, s.payload.length);
           s.count.written += 1;

@@ -77,16 +77,20 @@ int main(int argc, char** argv) {
     if (error.empty()) error = e.what();
   }
   nlohmann::json summary = {{"file", out_file}, {"topics", nlohmann::json::array()}};
-  std::uint64_t total = 0, lost = 0;
+  std::uint64_t total = 0, lost = 0, rejected = 0;
   for (const auto& c : counts) {
-    std::fprintf(stderr, "hexapod_record: %-28s %8llu messages, %llu lost, %d writers\n", c.topic.c_str(),
-                 static_cast<unsigned long long>(c.written), static_cast<unsigned long long>(c.lost), c.writers);
-    summary["topics"].push_back({{"topic", c.topic}, {"type", c.type}, {"written", c.written}, {"lost", c.lost}, {"writers", c.writers}});
+    std::fprintf(stderr, "hexapod_record: %-28s %8llu messages, %llu lost, %llu malformed, %d writers\n", c.topic.c_str(),
+                 static_cast<unsigned long long>(c.written), static_cast<unsigned long long>(c.lost),
+                 static_cast<unsigned long long>(c.rejected), c.writers);
+    summary["topics"].push_back({{"topic", c.topic}, {"type", c.type}, {"written", c.written}, {"lost", c.lost},
+                                 {"rejected", c.rejected}, {"writers", c.writers}});
     total += c.written;
     lost += c.lost;
+    rejected += c.rejected;
   }
   summary["messages"] = total;
   summary["lost"] = lost;
+  summary["rejected"] = rejected;
   write_summary(common, summary.dump(2));
   if (!error.empty()) {
     std::fprintf(stderr, "hexapod_record: %s\n", error.c_str());

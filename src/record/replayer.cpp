@@ -126,7 +126,8 @@ bool Replayer::play(double rate, const std::atomic<bool>& stop) {
     if (stop) break;
     Channel& ch = *channels_[static_cast<std::size_t>(by_id_[m.channel_id])];
     if (!ch.publish(m.data, m.size))
-      throw std::runtime_error(path_ + ": a message on " + ch.count.topic + " does not deserialise as its type");
+      throw std::runtime_error(path_ + ": a message on " + ch.count.topic + " does not deserialise as its type: " +
+                               dds::describe(dds::last_rejection()));
   }
   return !reader.status().truncated;
 }

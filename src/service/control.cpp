@@ -16,6 +16,7 @@
 #include "hexapod/service/control_policy.hpp"
 #include "hexapod/service/convert.hpp"
 #include "hexapod/service/rate_loop.hpp"
+#include "hexapod/service/rejections.hpp"
 
 namespace hexapod::service {
 namespace {
@@ -39,6 +40,7 @@ struct ControlService::Impl {
         cmd_writer(dds.create_writer<hexapod_msgs::msg::JointCommand>(topics::kJointCommands, profiles::kCommandStream.writer)),
         stability_writer(dds.create_writer<hexapod_msgs::msg::StabilityState>(topics::kStability, profiles::kStability.writer)),
         gait_writer(dds.create_writer<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.writer)),
+        diag_writer(dds.create_writer<diagnostic_msgs::msg::DiagnosticArray>(topics::kDiagnostics, profiles::kDiagnostics.writer)),
         sensors(std::chrono::duration<double>(o.common.period()).count(), o.lockstep, o.lockstep_timeout) {
     // Gait commands do not wake the loop: run() takes them once per period, so a command storm
     // costs a bounded batch per period (the reader holds at most 256) and no wake-ups; the waiter
@@ -69,6 +71,7 @@ struct ControlService::Impl {
   void watch_sensors(double now);
   void watch_gateway();
   void publish_gait_state();
+  void publish_diagnostics();
 
   std::mutex mutex;     // declared before dds: outlives the receive threads
   bool ticking = false;  // guarded by mutex
@@ -84,6 +87,7 @@ struct ControlService::Impl {
   dds::Writer<hexapod_msgs::msg::JointCommand> cmd_writer;
   dds::Writer<hexapod_msgs::msg::StabilityState> stability_writer;
   dds::Writer<hexapod_msgs::msg::GaitState> gait_writer;
+  dds::Writer<diagnostic_msgs::msg::DiagnosticArray> diag_writer;  // people's view: the gateway reads no control status
   dds::Waiter waiter;
   std::atomic<bool> stopping{false};
 
@@ -112,6 +116,10 @@ struct ControlService::Impl {
   SensorFault sensor_fault = SensorFault::kNone;  // while data is missing
   std::vector<dds::Sample<diagnostic_msgs::msg::DiagnosticArray>> diags;
   const std::string gateway_status = diagnostic_node(o.common.ros_namespace, "gateway");  // this robot's only
+  const std::string diag_node = diagnostic_node(o.common.ros_namespace, "control");
+  diagnostic_msgs::msg::DiagnosticArray diag_out;
+  std::vector<hw::DiagStatus> diag_items;
+  RejectionReport rejection_report;
   bool hw_fault = false;         // the gateway reports a hardware fault (ERROR)
   std::string hw_fault_reason;   // the gait holds a pointer to it: only reassigned with core.sensor_fault()
   GaitPhase last_phase = GaitPhase::kRelaxed;
@@ -343,6 +351,21 @@ void ControlService::Impl::watch_gateway() {
     }
 }
 
+// The control's own status for people and ROS tools (the gateway's is the one the control obeys).
+void ControlService::Impl::publish_diagnostics() {
+  hw::DiagStatus st;
+  st.name = "control";
+  st.hardware_id = "control";
+  st.message = std::string("gait: ") + to_string(core.gait().phase());
+  st.values.emplace_back("ticks", std::to_string(ticks));
+  st.values.emplace_back("invalid_joint_states", std::to_string(invalid_states));
+  st.values.emplace_back("cmd_vel_rejected", std::to_string(twists_rejected));
+  rejection_report.add_to(st, dds.rejections(), Clock::now());
+  diag_items.assign(1, std::move(st));
+  to_diagnostics(diag_items, diag_node, dds::ros_now(), diag_out);
+  diag_writer.write(diag_out);
+}
+
 void ControlService::Impl::on_imu() {
   if (!o.lockstep) return;  // otherwise the joint state's tick takes the newest IMU sample
   std::lock_guard<std::mutex> lock(mutex);
@@ -386,6 +409,7 @@ int ControlService::Impl::run() {
     watch_sensors(now);
     if (now - last_gait_state >= 1.0) {
       publish_gait_state();
+      publish_diagnostics();
       last_gait_state = now;
     }
     if (o.common.duration > 0.0 && now >= o.common.duration) break;
@@ -408,7 +432,8 @@ int ControlService::Impl::run() {
                             {"stability_published", stability_published}, {"walk_leases_expired", leases_expired},
                             {"cmd_vel_received", twists_received}, {"cmd_vel_rejected", twists_rejected},
                             {"gait_commands", {{"received", commands_received}, {"accepted", commands_accepted},
-                                               {"rejected", rejected}, {"rejected_by_kind", rejected_by_kind}}}};
+                                               {"rejected", rejected}, {"rejected_by_kind", rejected_by_kind}}},
+                            {"samples_rejected", rejections_json(dds.rejections())}};
   if (window_open)
     j["window"] = {{"from_s", o.common.stats_after}, {"ticks", ticks - window_ticks},
                    {"joint_state_deadline_missed", js_missed_in_run - window_js}, {"imu_deadline_missed", imu_missed_in_run - window_imu},

@@ -16,6 +16,7 @@
 #include "hexapod/hw/safety.hpp"
 #include "hexapod/service/command_writers.hpp"
 #include "hexapod/service/convert.hpp"
+#include "hexapod/service/rejections.hpp"
 #include "hexapod/service/latency.hpp"
 #include "hexapod/service/rate_loop.hpp"
 
@@ -80,6 +81,7 @@ struct GatewayService::Impl {
   dds::Writer<sensor_msgs::msg::JointState> js_writer;
   dds::Writer<sensor_msgs::msg::Imu> imu_writer;
   dds::Writer<diagnostic_msgs::msg::DiagnosticArray> diag_writer;
+  RejectionReport rejection_report;
   dds::Reader<hexapod_msgs::msg::JointCommand> cmd_reader;
   std::unique_ptr<dds::Writer<hexapod_msgs::msg::SimTruth>> truth_writer;
   std::unique_ptr<dds::Reader<hexapod_msgs::msg::GaitState>> gait_reader;  // at_start "relax" only
@@ -341,6 +343,7 @@ void GatewayService::Impl::publish_diagnostics(const hw::RobotState& s) {
   kv("safety_rate_limited", std::to_string(sc.rate_limited));
   kv("backend_errors", std::to_string(hw_errors));
   kv("state_seq", std::to_string(s.seq));
+  rejection_report.add_to(g, dds.rejections(), Clock::now());
   diag_items.push_back(std::move(g));
   to_diagnostics(diag_items, diag_node, dds::ros_now(), diag);
   diag_writer.write(diag);
@@ -453,6 +456,7 @@ int GatewayService::Impl::run() {
                       {"latency_count", latency.count()}, {"latency_p50_us", latency.percentile_us(50)},
                       {"latency_p99_us", latency.percentile_us(99)}, {"latency_max_us", latency.max_us()},
                       {"backend_errors", hw_errors}, {"lockstep", o.lockstep}, {"lockstep_resends", lockstep_resends}, {"period_ms", o.common.period_ms}};
+  j["samples_rejected"] = rejections_json(dds.rejections());
   j["state_deadline_offered_missed"] = state_offered_missed_in_run;
   j["state_deadline_offered_missed_total"] = js_writer.status().deadline_missed;
   if (window_open) {

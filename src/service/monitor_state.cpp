@@ -70,7 +70,7 @@ nlohmann::json MonitorState::to_json() const {
   j["domain"] = domain;
   for (const TopicStats* t : {&joint_states, &imu, &joint_commands, &stability, &gait_state, &diagnostics})
     j["topics"][t->name] = {{"count", t->count}, {"rate_hz", t->rate_hz}, {"deadline_missed", t->deadline_missed},
-                            {"lost", t->lost}, {"matched", t->matched}};
+                            {"lost", t->lost}, {"rejected", t->rejected}, {"matched", t->matched}};
   if (have_stability) {
     const auto& s = last_stability;
     j["stability"] = {{"margin_m", s.stability_margin()}, {"min_margin_m", min_margin},
@@ -95,11 +95,11 @@ std::string MonitorState::render() const {
   char line[256];
   std::snprintf(line, sizeof line, "hexapod monitor  /%s  domain %u\n\n", ns.c_str(), domain);
   out += line;
-  out += "topic             count      rate Hz  deadline missed  lost  peers\n";
+  out += "topic             count      rate Hz  deadline missed  lost  malformed  peers\n";
   for (const TopicStats* t : {&joint_states, &imu, &joint_commands, &stability, &gait_state, &diagnostics}) {
-    std::snprintf(line, sizeof line, "%-16s %8llu %11.1f %16llu %5llu %6d\n", t->name.c_str(),
+    std::snprintf(line, sizeof line, "%-16s %8llu %11.1f %16llu %5llu %10llu %6d\n", t->name.c_str(),
                   static_cast<unsigned long long>(t->count), t->rate_hz, static_cast<unsigned long long>(t->deadline_missed),
-                  static_cast<unsigned long long>(t->lost), t->matched);
+                  static_cast<unsigned long long>(t->lost), static_cast<unsigned long long>(t->rejected), t->matched);
     out += line;
   }
   out += "\n";

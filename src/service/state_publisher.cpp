@@ -11,6 +11,7 @@
 #include "hexapod/dds/ros_time.hpp"
 #include "hexapod/dds/waiter.hpp"
 #include "hexapod/service/convert.hpp"
+#include "hexapod/service/rejections.hpp"
 #include "hexapod/service/tf_tree.hpp"
 #include "hexapod/urdf/urdf.hpp"
 
@@ -114,7 +115,8 @@ struct StatePublisher::Impl {
                      {"joint_transforms_skipped", skipped_joints},
                      {"joint_states_rejected", rejected},
                      {"markers_published", markers_published},
-                     {"frame_prefix", tree.prefix()}};
+                     {"frame_prefix", tree.prefix()},
+                     {"samples_rejected", rejections_json(dds.rejections())}};
     write_summary(o.common, j.dump());
     return kExitOk;
   }

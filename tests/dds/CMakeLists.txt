@@ -2,7 +2,8 @@
 add_executable(dds_test_peer dds_test_peer.cpp)
 target_link_libraries(dds_test_peer PRIVATE hexapod_dds hexapod_warnings)
 
-add_executable(test_dds test_dds_unit.cpp test_dds_exchange.cpp test_deadline_timing.cpp test_latency_stats.cpp)
+add_executable(test_dds test_dds_unit.cpp test_dds_exchange.cpp test_deadline_timing.cpp test_latency_stats.cpp
+  test_checked_type.cpp)
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(test_dds PRIVATE hexapod_dds nlohmann_json::nlohmann_json GTest::gtest_main hexapod_test_support hexapod_warnings)
 target_include_directories(test_dds PRIVATE "${PROJECT_SOURCE_DIR}/bench/dds")
@@ -38,3 +39,9 @@ gtest_discover_tests(test_bad_config PROPERTIES TIMEOUT 60 LABELS config)
 add_executable(test_shm_clean test_shm_clean.cpp)
 target_link_libraries(test_shm_clean PRIVATE hexapod_dds GTest::gtest_main hexapod_test_support hexapod_warnings)
 gtest_discover_tests(test_shm_clean PROPERTIES TIMEOUT 30 LABELS reliability)
+
+# An independent writer of raw payloads (its own TopicDataType, none of the project's types) for
+# the malformed-sample tests (tests/system/test_malformed.cpp).
+add_executable(hexapod_raw_writer raw_writer.cpp)
+find_package(CLI11 REQUIRED)
+target_link_libraries(hexapod_raw_writer PRIVATE fastrtps CLI11::CLI11 hexapod_warnings)

@@ -34,7 +34,7 @@ cat > "$OUT/monitor/permissions.xml" <<XML
       <validity><not_before>$from</not_before><not_after>$until</not_after></validity>
       <allow_rule>
         <domains><id_range><min>0</min><max>232</max></id_range></domains>
-        <publish><topics>$(topics joint_commands stability gait_state)</topics></publish>
+        <publish><topics>$(topics joint_commands stability gait_state diagnostics)</topics></publish>
         <subscribe><topics>$(topics joint_states imu gait_command cmd_vel diagnostics)</topics></subscribe>
       </allow_rule>
       <default>DENY</default>

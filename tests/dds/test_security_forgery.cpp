@@ -64,9 +64,8 @@ class SecureForgedPermissions : public ::testing::Test {
   std::optional<std::pair<long, long>> gateway_commands(std::chrono::milliseconds wait) {
     std::optional<std::pair<long, long>> seen;
     const auto end = Clock::now() + wait;
-    DiagnosticArray d;
     while (Clock::now() < end) {
-      while (diagnostics_->take_latest(d)) {
+      diagnostics_->take_each([&](const DiagnosticArray& d) {
         for (const auto& s : d.status()) {
           if (s.name().find("gateway") == std::string::npos) continue;
           long commands = -1, invalid = -1;
@@ -76,7 +75,7 @@ class SecureForgedPermissions : public ::testing::Test {
           }
           if (commands >= 0 && invalid >= 0) seen = std::make_pair(commands, invalid);
         }
-      }
+      });
       if (seen) return seen;
       std::this_thread::sleep_for(milliseconds(20));
     }

@@ -156,18 +156,18 @@ TEST_F(DynamixelSafety, ASilentServoIsAFaultNamingTheJointWithANanPosition) {
 
   bool nan_seen = false;
   std::string servo_message, gateway_message, gait_reason;
-  diagnostic_msgs::msg::DiagnosticArray d;
   sensor_msgs::msg::JointState s;
   hexapod_msgs::msg::GaitState g;
   for (const auto end = Clock::now() + std::chrono::seconds(15);
        Clock::now() < end && !(nan_seen && !servo_message.empty() && !gateway_message.empty() && !gait_reason.empty());) {
     while (js.take_latest(s))
       if (s.position().size() == kJoints && std::isnan(s.position()[k])) nan_seen = true;
-    while (diagnostics.take_latest(d))
+    diagnostics.take_each([&](const diagnostic_msgs::msg::DiagnosticArray& d) {
       for (const auto& st : d.status()) {
         if (st.name() == "hexapod/gateway: servo FR2_femur" && st.level() == 2) servo_message = st.message();
         if (st.name() == "hexapod/gateway" && st.level() == 2) gateway_message = st.message();
       }
+    });
     while (gait.take_latest(g))
       if (g.fault() && g.fault_reason().find("FR2_femur") != std::string::npos) gait_reason = g.fault_reason();
     std::this_thread::sleep_for(milliseconds(10));

@@ -21,11 +21,11 @@ class UnsecuredRobot : public SystemFixture {
   std::vector<std::string> gateway_messages(dds::Reader<diagnostic_msgs::msg::DiagnosticArray>& r, milliseconds wait) {
     std::vector<std::string> seen;
     const auto end = Clock::now() + wait;
-    diagnostic_msgs::msg::DiagnosticArray d;
     while (seen.size() < 2 && Clock::now() < end) {
-      while (r.take_latest(d))
+      r.take_each([&](const diagnostic_msgs::msg::DiagnosticArray& d) {
         for (const auto& st : d.status())
           if (st.name() == "hexapod/gateway") seen.push_back(st.message());  // its own status, not its items
+      });
       std::this_thread::sleep_for(milliseconds(20));
     }
     return seen;

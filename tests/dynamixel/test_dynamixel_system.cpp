@@ -84,8 +84,17 @@ TEST_F(DynamixelSystem, WalkingSendsTripodGoalsWithinTheJointLimitsToTheVirtualS
   ASSERT_FALSE(walking.empty()) << "the gait was held in every attempt";
 
   // The backend's bus metrics and the gateway's cycle time are on /diagnostics.
+  // The newest array of the gateway's: the control service publishes its own status too.
   diagnostic_msgs::msg::DiagnosticArray d;
-  ASSERT_TRUE(diagnostics.take_latest(d));
+  std::vector<dds::Sample<diagnostic_msgs::msg::DiagnosticArray>> arrays;
+  diagnostics.take_all(arrays);
+  bool have = false;
+  for (const auto& a : arrays)
+    if (!a.data.status().empty() && a.data.status()[0].name().rfind("hexapod/gateway", 0) == 0) {
+      d = a.data;
+      have = true;
+    }
+  ASSERT_TRUE(have);
   const auto value = [&](const std::string& item, const std::string& key) {
     // ROS "node: item" names in the robot's namespace (default "hexapod"); the gateway's own is the node.
     const std::string name = item == "gateway" ? "hexapod/gateway" : "hexapod/gateway: " + item;

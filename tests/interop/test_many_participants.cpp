@@ -48,7 +48,8 @@ TEST(ManyParticipants, ThirteenOnThePlainLoopbackProfileAllFindEachOther) {
   // A late joiner may wait for the others' next announcement (3 s) on a loaded machine.
   std::set<int> commanding;
   const auto end = Clock::now() + std::chrono::seconds(20);
-  while (Clock::now() < end && (commanding.size() < kRobots || diagnostics.status().matched_writers < kRobots)) {
+  // Two /diagnostics writers per robot: its gateway's and its control's.
+  while (Clock::now() < end && (commanding.size() < kRobots || diagnostics.status().matched_writers < 2 * kRobots)) {
     hexapod_msgs::msg::JointCommand c;
     for (int i = 0; i < kRobots; ++i)
       if (commands[static_cast<std::size_t>(i)].take_latest(c)) commanding.insert(i + 1);
@@ -56,7 +57,7 @@ TEST(ManyParticipants, ThirteenOnThePlainLoopbackProfileAllFindEachOther) {
   }
   std::string logs;
   for (auto& r : robots) logs += r->logs() + "\n";
-  EXPECT_EQ(diagnostics.status().matched_writers, kRobots) << logs;
+  EXPECT_EQ(diagnostics.status().matched_writers, 2 * kRobots) << logs;
   EXPECT_EQ(commanding.size(), static_cast<std::size_t>(kRobots)) << logs;
   for (auto& r : robots) EXPECT_TRUE(r->running()) << r->logs();
 }

@@ -61,8 +61,10 @@ TEST_F(Record, AWalkRecordedToMcapLosesNoSampleAndReadsBackCompletely) {
   const nlohmann::json s = record_walk(file, 4.0);
   ASSERT_TRUE(s.is_object()) << recorder_log_;
   std::map<std::string, std::uint64_t> written;
+  std::map<std::string, int> writers;
   for (const auto& t : s["topics"]) {
     written[t["topic"]] = t["written"];
+    writers[t["topic"]] = t["writers"];
     EXPECT_EQ(t["lost"], 0) << t["topic"] << "\n" << recorder_log_;
   }
   // 50 Hz joint states, imu, commands and stability for at least the 4 s walk.
@@ -72,13 +74,17 @@ TEST_F(Record, AWalkRecordedToMcapLosesNoSampleAndReadsBackCompletely) {
   EXPECT_GE(written["/diagnostics"], 3u);
 
   // Our reader: every message, on the channel the summary names, with the writer's sequence
-  // numbers contiguous on each channel.
+  // numbers contiguous on each channel of one writer (/diagnostics has two, the gateway's and
+  // the control's, whose numbers interleave; the recorder's `lost` counts per writer).
   mcap::Reader reader(file);
   std::map<std::uint16_t, std::uint64_t> per_channel;
   std::map<std::uint16_t, std::uint32_t> last_seq;
+  std::map<std::uint16_t, bool> one_writer;
+  for (const auto& [id, ch] : reader.channels()) one_writer[id] = writers[ch.topic] == 1;
   std::uint64_t gaps = 0;
   const mcap::ReadStatus st = reader.read_all([&](const mcap::Message& m) {
     per_channel[m.channel_id] += 1;
+    if (!one_writer[m.channel_id]) return;
     const auto it = last_seq.find(m.channel_id);
     if (it != last_seq.end() && m.sequence != it->second + 1) ++gaps;
     last_seq[m.channel_id] = m.sequence;

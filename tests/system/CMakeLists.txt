@@ -1,10 +1,12 @@
 # Whole-system tests: the real executables as separate processes over Fast DDS.
 find_package(nlohmann_json REQUIRED)
-add_executable(test_system test_loop.cpp test_lockstep.cpp test_sigterm.cpp test_control_restart.cpp test_omni_walk.cpp)
+add_executable(test_system test_loop.cpp test_lockstep.cpp test_sigterm.cpp test_control_restart.cpp test_omni_walk.cpp
+  test_malformed.cpp)
 target_link_libraries(test_system PRIVATE hexapod_dds hexapod_core nlohmann_json::nlohmann_json GTest::gtest_main hexapod_test_support hexapod_warnings)
 target_compile_definitions(test_system PRIVATE
-  HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>")
-add_dependencies(test_system hexapod_gateway hexapod_control hexapod_cmd hexapod_monitor hexapod_experiment)
+  HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>" HEXAPOD_RAW_WRITER="$<TARGET_FILE:hexapod_raw_writer>")
+add_dependencies(test_system hexapod_gateway hexapod_control hexapod_cmd hexapod_monitor hexapod_experiment
+  hexapod_record hexapod_state_publisher hexapod_raw_writer)
 # RUN_SERIAL: these tests assert deadline budgets (fault within 120 ms of a kill, hold before the
 # safe state); another process test on the same 2 cores adds its own load to what they measure.
 gtest_discover_tests(test_system PROPERTIES TIMEOUT 120 LABELS system RUN_SERIAL TRUE)

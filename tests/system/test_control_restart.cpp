@@ -53,10 +53,10 @@ TEST_F(ControlRestart, ANewControlStartingRelaxedDoesNotDropAStandingRobot) {
   // Torque off would let the body fall onto its belly: femurs and tibias move by tenths of a rad.
   EXPECT_LT(max_diff(standing, after), 0.02) << "the robot moved when the control restarted";
   bool said = false;
-  diagnostic_msgs::msg::DiagnosticArray a;
   for (const auto end = Clock::now() + std::chrono::seconds(3); !said && Clock::now() < end;) {
-    while (diag.take_latest(a))
-      for (const auto& st : a.status()) said = said || st.message().find("new control service relaxed") != std::string::npos;
+    diag.take_each([&](const diagnostic_msgs::msg::DiagnosticArray& arr) {
+      for (const auto& st : arr.status()) said = said || st.message().find("new control service relaxed") != std::string::npos;
+    });
     std::this_thread::sleep_for(milliseconds(20));
   }
   EXPECT_TRUE(said) << "no /diagnostics status said why the gateway holds";

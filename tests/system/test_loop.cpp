@@ -190,13 +190,13 @@ TEST_F(Loop, KilledControlSendsTheGatewayToItsSafeStateAndARestartRecovers) {
   EXPECT_LE(error, 1e-3);
   EXPECT_GT(reached_ms, 450.0);  // it held first: the safe state only after safe_timeout
   RecordProperty("safe_pose_after_kill_ms", std::to_string(reached_ms));
-  diagnostic_msgs::msg::DiagnosticArray d;
   std::string gateway_message;
   const auto end = Clock::now() + std::chrono::seconds(3);
   while (gateway_message.find("safe") == std::string::npos && Clock::now() < end) {
-    if (diag.take_latest(d))
-      for (const auto& st : d.status())
+    diag.take_each([&](const diagnostic_msgs::msg::DiagnosticArray& a) {
+      for (const auto& st : a.status())
         if (st.name() == "hexapod/gateway") gateway_message = st.message();
+    });
     std::this_thread::sleep_for(milliseconds(20));
   }
   EXPECT_NE(gateway_message.find("joint commands: safe"), std::string::npos) << gateway_message;

@@ -89,6 +89,7 @@ class Context {
   template <class T>
   Reader<T> create_reader(std::string_view ros_name, std::string_view profile, ReaderCallbacks callbacks = {}) {
     auto listener = std::make_unique<ReaderListener>(topic_name(ros_name), std::move(callbacks), options_.event_log);
+    listener->set_participant_names([this](const eprosima::fastrtps::rtps::GuidPrefix_t& p) { return directory_.name(p); });
     auto* entity = create_reader_entity(ros_name, make_type<T>(), profile, listener.get());
     auto* raw = listener.get();
     reader_listeners_.push_back(std::move(listener));
@@ -102,6 +103,8 @@ class Context {
   double deadline_scale() const { return options_.deadline_scale; }
   const ContextOptions& options() const { return options_; }
   eprosima::fastdds::dds::DomainParticipant* participant() const { return participant_; }
+  // Malformed samples dropped by this participant's readers, per topic and writer.
+  std::vector<WriterRejections> rejections() const;
   // Name of a discovered participant (or this one), "" when unknown.
   std::string participant_name(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) const { return directory_.name(prefix); }
 

@@ -6,12 +6,16 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/rtps/common/Guid.h>
 
+#include "hexapod/dds/checked_type.hpp"
 #include "hexapod/dds/event_log.hpp"
 #include "hexapod/dds/rate_limited_log.hpp"
 
@@ -21,6 +25,17 @@ struct ReaderStatus {
   std::uint64_t deadline_missed = 0;  // requested deadline misses since creation
   std::uint64_t samples_lost = 0;     // samples the middleware knows were lost
   std::int32_t matched_writers = 0;   // currently matched writers
+  std::uint64_t samples_rejected = 0; // malformed samples dropped (hexapod/dds/checked_type.hpp)
+};
+
+// Malformed samples from one writer of one topic.
+struct WriterRejections {
+  std::string topic;                    // DDS topic, "rt/hexapod/cmd_vel"
+  std::string writer;                   // its GUID, "01.0f.<prefix>|0.0.1.3"
+  std::string participant;              // the writer's participant name, "" when unknown
+  std::uint64_t count = 0;
+  std::uint64_t by_kind[kRejectionKinds] = {};
+  Rejection last = Rejection::kNone;
 };
 
 struct ReaderCallbacks {
@@ -43,6 +58,15 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
   ReaderStatus status() const;
   bool wants_data_callback() const { return static_cast<bool>(callbacks_.on_data); }
 
+  // A sample taken from `writer` was malformed and dropped: counted per writer and kind, logged at
+  // most once a second. Any thread.
+  void rejected(const eprosima::fastrtps::rtps::GUID_t& writer, Rejection why);
+  std::vector<WriterRejections> rejections() const;
+  // Names a writer's participant in the rejection log (the Context's participant directory).
+  void set_participant_names(std::function<std::string(const eprosima::fastrtps::rtps::GuidPrefix_t&)> names) {
+    names_ = std::move(names);
+  }
+
   void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,
                                     const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override;
   void on_sample_lost(eprosima::fastdds::dds::DataReader* reader,
@@ -59,6 +83,11 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
   std::atomic<std::uint64_t> samples_lost_{0};
   std::atomic<std::int32_t> matched_{0};
   RateLimitedLog deadline_log_;
+  std::atomic<std::uint64_t> rejected_{0};
+  mutable std::mutex rejections_mutex_;
+  std::map<eprosima::fastrtps::rtps::GUID_t, WriterRejections> rejections_;
+  RateLimitedLog rejection_log_;
+  std::function<std::string(const eprosima::fastrtps::rtps::GuidPrefix_t&)> names_;
 };
 
 struct WriterStatus {

@@ -4,12 +4,14 @@
 #include <chrono>
 #include <cstdint>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <fastrtps/types/TypesBase.h>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include "hexapod/dds/checked_type.hpp"
 #include "hexapod/dds/listeners.hpp"
 
 namespace hexapod::dds {
@@ -28,13 +30,14 @@ inline std::uint64_t sequence_number(const eprosima::fastdds::dds::SampleInfo& i
 template <class T>
 class Reader {
  public:
-  Reader(eprosima::fastdds::dds::DataReader* reader, const ReaderListener* listener)
+  Reader(eprosima::fastdds::dds::DataReader* reader, ReaderListener* listener)
       : reader_(reader), listener_(listener) {}
 
   // Takes every pending sample and leaves the newest valid one in `out` (and its info in *info;
   // how many valid samples were taken in *taken). False when there was none; `out` is then
-  // unchanged. Deserialises into `out`, so a sample whose sequences fit out's capacity costs no
-  // allocation.
+  // unchanged. A malformed sample is dropped and counted (status().samples_rejected): `out` keeps
+  // the last good one. Samples are read into a scratch that swaps with `out`, so once both have
+  // grown to the samples' size a take costs no allocation.
   bool take_latest(T& out, eprosima::fastdds::dds::SampleInfo* info = nullptr, std::size_t* taken = nullptr) {
     return take_latest(out, info, taken, [](const eprosima::fastdds::dds::SampleInfo&) {});
   }
@@ -43,26 +46,45 @@ class Reader {
   bool take_latest(T& out, eprosima::fastdds::dds::SampleInfo* info, std::size_t* taken, Each&& each) {
     eprosima::fastdds::dds::SampleInfo current;
     std::size_t n = 0;
-    // Fast DDS deserialises only valid samples, so an invalid one (dispose) leaves `out` alone.
-    while (reader_->take_next_sample(&out, &current) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      if (!current.valid_data) continue;
+    for (Take t; (t = take_one(scratch_, current, [](const eprosima::fastrtps::rtps::SampleIdentity&) {})) != Take::kNone;) {
+      if (t != Take::kValid) continue;
       ++n;
       each(current);
       if (info != nullptr) *info = current;
+      std::swap(out, scratch_);
     }
     if (taken != nullptr) *taken = n;
     return n > 0;
   }
 
   // Takes every pending valid sample, appended to out in arrival order. Returns how many.
-  std::size_t take_all(std::vector<Sample<T>>& out) {
+  // rejected(id) is called with the writer and sequence number of each malformed sample dropped,
+  // in arrival order with the valid ones (e.g. to keep a sequence count).
+  template <class Rejected>
+  std::size_t take_all(std::vector<Sample<T>>& out, Rejected&& rejected) {
     std::size_t n = 0;
     Sample<T> sample;
-    while (reader_->take_next_sample(&sample.data, &sample.info) ==
-           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      if (!sample.info.valid_data) continue;
+    for (Take t; (t = take_one(sample.data, sample.info, rejected)) != Take::kNone;) {
+      if (t != Take::kValid) continue;
       out.push_back(sample);
       ++n;
+    }
+    return n;
+  }
+  std::size_t take_all(std::vector<Sample<T>>& out) {
+    return take_all(out, [](const eprosima::fastrtps::rtps::SampleIdentity&) {});
+  }
+
+  // Takes every pending valid sample and calls each(sample) on it, in arrival order (on a topic
+  // with several writers, e.g. /diagnostics, none is lost to a newer one). Returns how many.
+  template <class Each>
+  std::size_t take_each(Each&& each) {
+    eprosima::fastdds::dds::SampleInfo info;
+    std::size_t n = 0;
+    for (Take t; (t = take_one(scratch_, info, [](const eprosima::fastrtps::rtps::SampleIdentity&) {})) != Take::kNone;) {
+      if (t != Take::kValid) continue;
+      ++n;
+      each(static_cast<const T&>(scratch_));
     }
     return n;
   }
@@ -79,11 +101,34 @@ class Reader {
     return true;
   }
 
+  std::vector<WriterRejections> rejections() const { return listener_->rejections(); }
+
   eprosima::fastdds::dds::DataReader* entity() const { return reader_; }
 
  private:
+  enum class Take { kNone, kValid, kInvalid, kRejected };
+  // One sample: kInvalid for a dispose (no data), kRejected for a malformed one. Fast DDS skips
+  // a sample whose deserialize() fails and takes the next: those are counted here, from the
+  // TakeScope, and passed to rejected() before the sample that follows them.
+  template <class Rejected>
+  Take take_one(T& into, eprosima::fastdds::dds::SampleInfo& info, Rejected&& rejected) {
+    TakeScope scope;
+    const bool ok = reader_->take_next_sample(&into, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+    bool returned_refused = false;
+    for (const RefusedSample& r : scope.refused()) {
+      listener_->rejected(r.id.writer_guid(), r.why);
+      rejected(r.id);
+      returned_refused = returned_refused || (ok && info.sample_identity == r.id);
+    }
+    if (!ok) return scope.refused().empty() ? Take::kNone : Take::kRejected;
+    if (!info.valid_data) return Take::kInvalid;  // Fast DDS deserialises only valid samples
+    // A Fast DDS that hands a refused sample over after all: dropped here.
+    return returned_refused ? Take::kRejected : Take::kValid;
+  }
+
   eprosima::fastdds::dds::DataReader* reader_;
-  const ReaderListener* listener_;
+  ReaderListener* listener_;
+  T scratch_;
 };
 
 }  // namespace hexapod::dds

@@ -1,5 +1,6 @@
-// The generated C++ types of every topic, and the map from a type to its fastddsgen PubSubType
-// (used by Context to register types). Types are registered under the ROS 2 names
+// The generated C++ types of every topic, and the map from a type to its type support: the
+// fastddsgen PubSubType behind Checked<> (a deserialize no payload can crash), used by Context to
+// register types and by the record tools. Types are registered under the ROS 2 names
 // pkg::msg::dds_::X_ (fastddsgen -typeros2).
 #pragma once
 
@@ -25,16 +26,20 @@
 #include "tf2_msgs/msg/TFMessagePubSubTypes.h"
 #include "visualization_msgs/msg/MarkerArrayPubSubTypes.h"
 
+#include "hexapod/dds/checked_type.hpp"
+
 namespace hexapod::dds {
 
 // PubSubTypeOf<T>::type is the TopicDataType of T. Undefined for types not listed here.
+// PubSubTypeOf<T>::generated is fastddsgen's own, whose deserialize throws: never register it.
 template <class T>
 struct PubSubTypeOf;
 
 #define HEXAPOD_DDS_PUBSUB(ns, X)     \
   template <>                         \
   struct PubSubTypeOf<ns::X> {        \
-    using type = ns::X##PubSubType;   \
+    using generated = ns::X##PubSubType; \
+    using type = Checked<generated, ns::X>; \
   };
 HEXAPOD_DDS_PUBSUB(builtin_interfaces::msg, Time)
 HEXAPOD_DDS_PUBSUB(std_msgs::msg, Header)

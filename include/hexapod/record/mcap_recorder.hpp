@@ -25,6 +25,7 @@ struct TopicCount {
   std::string type;           // "sensor_msgs/msg/JointState"
   std::uint64_t written = 0;  // messages in the file
   std::uint64_t lost = 0;     // gaps in the writers' sequence numbers
+  std::uint64_t rejected = 0; // malformed samples dropped (not in the file, not lost)
   int writers = 0;            // distinct writers seen
 };
 

@@ -24,6 +24,7 @@ struct TopicStats {
   std::deque<std::pair<double, std::uint64_t>> history{};  // (s, count) at each view within the window
   std::uint64_t deadline_missed = 0;
   std::uint64_t lost = 0;
+  std::uint64_t rejected = 0;  // malformed samples dropped
   int matched = 0;
 };
 
