@@ -33,6 +33,10 @@
       <transport_descriptor>
         <transport_id>hexapod_shm</transport_id>
         <type>SHM</type>
+        <!-- A first open of a peer's port may sleep a third of this on the discovery thread
+             (SharedMemGlobal::open_port_internal): 333 ms at the default 1 s, 100 ms here, so a
+             newcomer's first sample comes within 0.5 s (docs/topics-and-qos.md). -->
+        <healthy_check_timeout_ms>300</healthy_check_timeout_ms>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>hexapod_udpv4_loopback</transport_id>
@@ -66,9 +70,21 @@
          with Fast DDS 2.9.1, a service restarted after kill -9 took 1.4-3.4 s to get its peer's data
          over SHM (0.4 s over UDP), and twice in about 55 restarts never got it again
          (docs/reliability-faults.md). A robot's services must come back after a crash. -->
+    <!-- Every participant announces itself every 250 ms (Fast DDS: 3 s). A newcomer misses the
+         robot's answer to its first announcement: Fast DDS 2.9 announces before it registers its
+         receivers, and a known participant's later announcements get no answer. It then waits
+         for the robot's next periodic announcement: up to 3 s before, 0.25 s now (measured:
+         bench/dds/run_first_sample_bench.sh, docs/topics-and-qos.md#participant-profiles). The
+         cost: simple discovery's steady traffic is P^2 / 0.25 s datagrams instead of P^2 / 3 s,
+         12x; for large fleets use a discovery server (docs/scale.md). -->
     <participant profile_name="hexapod_participant" is_default_profile="true">
       <rtps>
         <name>hexapod</name>
+        <builtin>
+          <discovery_config>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
         <userTransports>
           <transport_id>hexapod_udpv4</transport_id>
         </userTransports>
@@ -81,6 +97,11 @@
     <participant profile_name="hexapod_participant_shm">
       <rtps>
         <name>hexapod_shm</name>
+        <builtin>
+          <discovery_config>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
         <userTransports>
           <transport_id>hexapod_udpv4</transport_id>
           <transport_id>hexapod_shm</transport_id>
@@ -100,6 +121,11 @@
     <participant profile_name="hexapod_participant_loopback">
       <rtps>
         <name>hexapod_loopback</name>
+        <builtin>
+          <discovery_config>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
         <userTransports>
           <transport_id>hexapod_udpv4_loopback</transport_id>
         </userTransports>
@@ -115,6 +141,11 @@
     <participant profile_name="hexapod_participant_loopback_shm">
       <rtps>
         <name>hexapod_loopback_shm</name>
+        <builtin>
+          <discovery_config>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
         <userTransports>
           <transport_id>hexapod_udpv4_loopback</transport_id>
           <transport_id>hexapod_shm</transport_id>
@@ -661,6 +692,11 @@
     <participant profile_name="hexapod_participant_loopback_many">
       <rtps>
         <name>hexapod_loopback_many</name>
+        <builtin>
+          <discovery_config>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
         <userTransports>
           <transport_id>hexapod_udpv4_loopback</transport_id>
         </userTransports>
@@ -672,6 +708,11 @@
     <participant profile_name="hexapod_participant_robot_net">
       <rtps>
         <name>hexapod_robot_net</name>
+        <builtin>
+          <discovery_config>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
         <userTransports>
           <transport_id>hexapod_udpv4_robot_net</transport_id>
         </userTransports>
@@ -683,6 +724,11 @@
     <participant profile_name="hexapod_participant_monitor_net">
       <rtps>
         <name>hexapod_monitor_net</name>
+        <builtin>
+          <discovery_config>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
         <userTransports>
           <transport_id>hexapod_udpv4_monitor_net</transport_id>
         </userTransports>

@@ -8,3 +8,8 @@ target_link_libraries(bench_dds_pingpong PRIVATE hexapod_dds hexapod_bench_laten
 # The machine's own stalls, beside the loop benchmark (docs/stalls.md).
 add_executable(hexapod_stall_probe stall_probe.cpp)
 target_link_libraries(hexapod_stall_probe PRIVATE hexapod_service hexapod_warnings)
+
+# A newcomer's wait for a running robot's first sample (run_first_sample_bench.sh).
+find_package(CLI11 REQUIRED)
+add_executable(hexapod_first_sample first_sample.cpp)
+target_link_libraries(hexapod_first_sample PRIVATE hexapod_dds CLI11::CLI11 hexapod_warnings)
