@@ -30,6 +30,7 @@
 #include "hexapod/experiment/run.hpp"
 #include "hexapod/service/control.hpp"
 #include "hexapod/sim/servo_options.hpp"
+#include "hexapod/sim/world_draw.hpp"
 #include "hexapod/experiment/study.hpp"
 
 namespace fs = std::filesystem;
@@ -136,6 +137,16 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", seeds, "Seeds 1..N per combination (IMU noise, standing time before WALK); every "
                                    "summary figure then comes with its 95% confidence interval")
       ->capture_default_str()->check(CLI::Range(1, 100));
+  std::string world = "nominal", world_ranges_file;
+  std::uint64_t first_seed = 1;
+  app.add_option("--world", world, "In-process: nominal (the robot description and a flat, even incline) or "
+                                   "randomised (each seed draws friction, masses, COM, IMU bias, latency, servo "
+                                   "settings, rough ground and a slope error from --world-ranges; every controller "
+                                   "gets the same world for a seed)")
+      ->capture_default_str()->check(CLI::IsMember({"nominal", "randomised"}));
+  app.add_option("--world-ranges", world_ranges_file, "Ranges of a randomised world [default: config/world_ranges.yaml]");
+  app.add_option("--first-seed", first_seed, "Seeds run from this one (--seeds of them), e.g. 101 for a tuning set "
+                                             "apart from the test set's 1..N")->capture_default_str()->check(CLI::Range(1, 1000000));
   app.add_option("--slope-directions", directions, "Uphill directions from the heading, deg, comma separated "
                                                    "[default: --slope-direction-deg]")->delimiter(',');
   app.add_flag("--max-slope", max_slope, "Per controller and direction the steepest slope climbed (not overturned, "
@@ -175,12 +186,12 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
   const bool by_velocity = vx_opt->count() + vy_opt->count() + yaw_opt->count() > 0;
-  const bool other_walk = by_velocity || gaits.size() != 1 || gaits.front() != "tripod";
+  const bool other_walk = by_velocity || gaits.size() != 1 || gaits.front() != "tripod" || world != "nominal" || first_seed != 1;
   if (engine == "auto") engine = (seeds > 1 || max_slope || !gain_sweep.empty() || other_walk) ? "inproc" : "dds";
   if (engine == "inproc" || max_slope || seeds > 1 || !gain_sweep.empty() || other_walk) {
     if (engine == "dds") {  // a study is hundreds of runs: processes and discovery would dominate
-      std::fprintf(stderr, "hexapod_experiment: --seeds > 1, --max-slope, --gain-sweep, --gaits and --vx/--vy/--yaw-rate run "
-                           "in-process (--engine inproc)\n");
+      std::fprintf(stderr, "hexapod_experiment: --seeds > 1, --max-slope, --gain-sweep, --gaits, --vx/--vy/--yaw-rate, "
+                           "--world randomised and --first-seed run in-process (--engine inproc)\n");
       return kExitUsage;
     }
   } else {
@@ -296,7 +307,17 @@ int main(int argc, char** argv) {
       return kExitConfig;
     }
     study.seeds.clear();
-    for (int k = 1; k <= seeds; ++k) study.seeds.push_back(static_cast<std::uint64_t>(k));
+    for (int k = 0; k < seeds; ++k) study.seeds.push_back(first_seed + static_cast<std::uint64_t>(k));
+    study.randomised = world == "randomised";
+    if (study.randomised) {
+      try {
+        study.world_ranges = hexapod::sim::load_world_ranges(
+            world_ranges_file.empty() ? hexapod::data_path("config/world_ranges.yaml") : world_ranges_file);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "hexapod_experiment: %s\n", e.what());
+        return kExitConfig;
+      }
+    }
     std::unique_ptr<hexapod::GainSchedule> fuzzy;
     try {
       fuzzy = hexapod::service::load_fuzzy_schedule(fuzzy_file.empty() ? hexapod::data_path("config/fuzzy_pd.fll") : fuzzy_file);
@@ -346,6 +367,10 @@ int main(int argc, char** argv) {
       return s;
     }();
     meta["seeds"] = seeds;
+    meta["first_seed"] = first_seed;
+    meta["world"] = world;
+    if (study.randomised)
+      meta["world_ranges"] = world_ranges_file.empty() ? hexapod::data_path("config/world_ranges.yaml") : world_ranges_file;
     meta["duration_s"] = c.duration_s;
     meta["period_ms"] = c.period_ms;
     meta["bus_latency_ms"] = sim_flags.bus_latency < 0.0 ? c.period_ms : 1e3 * sim_flags.bus_latency;

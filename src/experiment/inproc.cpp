@@ -90,6 +90,7 @@ InprocResult run_inproc(const RobotModel& model, const GainSchedule* fuzzy, cons
     so.servo_control = spec.servo_control;
     so.mode = sim::StepMode::kLockstep;
     so.seed = spec.seed;
+    sim::apply_world(spec.world, so);
     sim::SimBackend sim(model, so);
     if (sim.start() != hw::HwResult::kOk) {
       std::vector<hw::DiagStatus> d;

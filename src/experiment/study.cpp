@@ -56,6 +56,8 @@ InprocSpec make_spec(const StudyConfig& c, const ControllerSpec& k, double slope
   s.by_velocity = c.by_velocity;
   s.twist = c.twist;
   s.footprints = c.footprints;
+  // One world per seed, whatever the controller: the comparisons are paired.
+  s.world = c.randomised ? sim::draw_world(c.world_ranges, seed) : sim::nominal_world();
   return s;
 }
 
@@ -197,7 +199,7 @@ std::vector<MaxSlope> run_max_slope(const RobotModel& model, const GainSchedule*
 
 void write_runs_csv(const std::string& path, const std::vector<RunRecord>& runs) {
   std::ofstream out(path);
-  out << kSummaryColumns << ",climbed,error,wall_s\n";
+  out << kSummaryColumns << ",climbed,error,wall_s," << sim::world_csv_header() << "\n";
   for (const RunRecord& r : runs) {
     RunSummary s = r.summary;
     if (!r.error.empty()) {  // a failed run still says what it was
@@ -213,7 +215,8 @@ void write_runs_csv(const std::string& path, const std::vector<RunRecord>& runs)
     std::string err = r.error;
     for (char& ch : err)
       if (ch == ',' || ch == '\n') ch = ';';
-    out << l << ',' << (r.climbed ? 1 : 0) << ',' << err << ',' << num(r.wall_s, "%.3f") << '\n';
+    out << l << ',' << (r.climbed ? 1 : 0) << ',' << err << ',' << num(r.wall_s, "%.3f") << ','
+        << sim::world_csv_row(r.spec.world) << '\n';
   }
 }
 

@@ -21,9 +21,9 @@ double ImuModel::gauss(double sigma) { return sigma > 0.0 ? sigma * normal_(rng_
 void ImuModel::sample(const Eigen::Matrix3d& R_p, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
                       hw::ImuSample& out) {
   const ImuAngles a = imu_angles(R_p);
-  out.gamma = a.gamma + gauss(noise_.angle);
-  out.beta = a.beta + gauss(noise_.angle);
-  out.phi = a.phi + gauss(noise_.angle);
+  out.gamma = a.gamma + noise_.gamma_bias + gauss(noise_.angle);
+  out.beta = a.beta + noise_.beta_bias + gauss(noise_.angle);
+  out.phi = a.phi + noise_.phi_bias + gauss(noise_.angle);
   // The quaternion is the noisy attitude too, so both forms of the sample agree.
   const Eigen::Quaterniond q = Eigen::AngleAxisd(out.phi, Eigen::Vector3d::UnitZ()) *
                                Eigen::AngleAxisd(out.beta, Eigen::Vector3d::UnitY()) *

@@ -74,6 +74,12 @@ void check_inputs(const RobotModel& model, const WorldSpec& w) {
   require(std::isfinite(w.armature) && w.armature >= 0.0, "armature must be >= 0");
   require(w.noslip_iterations >= 0 && w.noslip_iterations <= 100, "noslip_iterations must be in 0..100");
   require(w.offscreen_width > 0 && w.offscreen_height > 0, "offscreen size must be positive");
+  const Perturbation& t = w.truth;
+  require(std::isfinite(t.body_mass_scale) && t.body_mass_scale > 0.0, "truth.body_mass_scale must be > 0");
+  for (double m : t.link_mass_scale) require(std::isfinite(m) && m > 0.0, "truth.link_mass_scale must be > 0");
+  for (double c : t.body_com_offset) require(std::isfinite(c) && std::abs(c) < 0.05, "truth.body_com_offset must be within 5 cm");
+  require(std::isfinite(t.ground_roughness) && t.ground_roughness >= 0.0 && t.ground_roughness < 0.05,
+          "truth.ground_roughness must be in [0, 0.05) m");
   require(std::isfinite(model.body_mass) && model.body_mass > 0.0, "body_mass must be > 0 (" + model.source + ")");
   for (const LegSpec& leg : model.legs) {
     require(xml_safe_name(leg.name), "leg name '" + leg.name + "' must be letters, digits, '_' or '-'");
@@ -86,12 +92,20 @@ void check_inputs(const RobotModel& model, const WorldSpec& w) {
   }
 }
 
-void write_leg(Xml& x, const LegSpec& leg, const WorldSpec& w) {
+// 8 m x 8 m at 5 cm spacing (kHeightFieldNodes a side); MuJoCo 2.2 takes no heights in the XML:
+// SimWorld::fill_ground writes them after loading.
+void write_hfield(Xml& x, const Perturbation& t) {
+  x << "    <hfield name=\"" << kGroundHField << "\" nrow=\"" << kHeightFieldNodes << "\" ncol=\"" << kHeightFieldNodes
+    << "\" size=\"4 4 " << 2.0 * t.ground_roughness << " 0.05\"/>\n";
+}
+
+void write_leg(Xml& x, const LegSpec& leg, std::size_t leg_index, const WorldSpec& w) {
   // Body of joint row j (j = 2..4) sits at frame {j-1}, expressed in its parent's frame {j-2}
   // at q = 0 of the parent joint (the parent hinge adds Rz(q)). Row 1 is the fixed mount.
   int open = 0;
   for (std::size_t j = 0; j < kJointsPerLeg; ++j) {
     const JointSpec& js = leg.joints[j];
+    const double mass = js.mass * w.truth.link_mass_scale[leg_index * kJointsPerLeg + j];
     const Iso3 place = row_at_zero(leg.dh[j]);
     const Iso3 next = row_at_zero(leg.dh[j + 1]);  // frame {j+1} in this body (q = 0)
     const Eigen::Vector3d cog = next * Eigen::Vector3d(-js.bias, 0.0, 0.0);
@@ -104,8 +118,8 @@ void write_leg(Xml& x, const LegSpec& leg, const WorldSpec& w) {
     x << in << "  <joint name=\"" << js.name << "\" type=\"hinge\" axis=\"0 0 1\" limited=\"true\" range=\""
       << js.lower << ' ' << js.upper << "\" damping=\"" << damping << "\" armature=\"" << w.armature << "\"/>\n";
     x << in << "  <inertial pos=\"";
-    x.v(cog) << "\" mass=\"" << js.mass << "\" fullinertia=\"";
-    rod_inertia(x, js.mass, next.translation());
+    x.v(cog) << "\" mass=\"" << mass << "\" fullinertia=\"";
+    rod_inertia(x, mass, next.translation());
     x << "\"/>\n";
     x << in << "  <geom name=\"" << js.name << "_geom\" type=\"capsule\" fromto=\"0 0 0 ";
     x.v(next.translation()) << "\" size=\"" << (j == 2 ? 0.007 : 0.012) << "\" material=\""
@@ -123,6 +137,12 @@ void write_leg(Xml& x, const LegSpec& leg, const WorldSpec& w) {
 }
 
 }  // namespace
+
+bool Perturbation::nominal() const {
+  for (double m : link_mass_scale)
+    if (m != 1.0) return false;
+  return body_mass_scale == 1.0 && body_com_offset == std::array<double, 3>{} && ground_roughness == 0.0;
+}
 
 std::string link_body_name(const JointSpec& joint) { return joint.name + "_link"; }
 std::string foot_name(const LegSpec& leg) { return leg.name + "_foot"; }
@@ -148,7 +168,7 @@ std::string generate_mjcf(const RobotModel& model, const WorldSpec& w) {
   double lowest = 0.0;
   for (std::size_t i = 0; i < kLegs; ++i) lowest = std::min(lowest, foot_position(model.legs[i], leg_angles(q_stand, i)).z());
   const Eigen::Matrix3d R_s = slope_rotation(w);
-  const Eigen::Vector3d p0 = R_s * Eigen::Vector3d(0.0, 0.0, -lowest + w.foot_radius + 0.0005);
+  const Eigen::Vector3d p0 = R_s * Eigen::Vector3d(0.0, 0.0, -lowest + w.foot_radius + 0.0005 + w.truth.ground_roughness);
 
   // Hexagonal torso through the leg mounts (row 1 of each leg).
   Xml mesh;
@@ -159,7 +179,7 @@ std::string generate_mjcf(const RobotModel& model, const WorldSpec& w) {
   }
   double r_body = 0.0;
   for (const LegSpec& leg : model.legs) r_body = std::max(r_body, row_at_zero(leg.dh[0]).translation().norm());
-  const double m0 = model.body_mass;
+  const double m0 = model.body_mass * w.truth.body_mass_scale;
   const double h = 2 * kBodyHalfThickness;
 
   Xml x;
@@ -181,22 +201,31 @@ std::string generate_mjcf(const RobotModel& model, const WorldSpec& w) {
     << "    <material name=\"rx28\" rgba=\"0.15 0.15 0.15 1\"/>\n"
     << "    <material name=\"rx64\" rgba=\"0.3 0.3 0.3 1\"/>\n"
     << "    <material name=\"foot\" rgba=\"0.8 0.3 0.1 1\"/>\n";
-  x << "    <mesh name=\"torso\" vertex=\"" << mesh.os.str() << "\"/>\n  </asset>\n";
+  x << "    <mesh name=\"torso\" vertex=\"" << mesh.os.str() << "\"/>\n";
+  if (w.truth.ground_roughness > 0.0) write_hfield(x, w.truth);
+  x << "  </asset>\n";
   x << "  <worldbody>\n";
   x << "    <light name=\"sun\" directional=\"true\" pos=\"0 0 3\" dir=\"0.3 0.2 -1\" castshadow=\"true\"/>\n";
-  x << "    <geom name=\"" << kGroundGeom << "\" type=\"plane\" size=\"4 4 0.05\" quat=\"";
+  if (w.truth.ground_roughness > 0.0) {
+    // Rough ground: a height field in the slope's plane, its surface within +-roughness of it.
+    x << "    <geom name=\"" << kGroundGeom << "\" type=\"hfield\" hfield=\"" << kGroundHField << "\" pos=\"";
+    x.v(R_s * Eigen::Vector3d(0.0, 0.0, -w.truth.ground_roughness)) << "\" quat=\"";
+  } else {
+    x << "    <geom name=\"" << kGroundGeom << "\" type=\"plane\" size=\"4 4 0.05\" quat=\"";
+  }
   x.q(R_s) << "\" material=\"ground\" contype=\"1\" conaffinity=\"1\" condim=\"3\" friction=\"" << w.foot_friction
            << " 0.005 0.0001\"/>\n";
   x << "    <body name=\"" << kTorsoBody << "\" pos=\"";
   x.v(p0) << "\" quat=\"";
   x.q(R_s) << "\">\n";
   x << "      <freejoint name=\"root\"/>\n";
-  x << "      <inertial pos=\"0 0 0\" mass=\"" << m0 << "\" diaginertia=\"" << m0 * (3 * r_body * r_body + h * h) / 12.0 << ' '
+  x << "      <inertial pos=\"" << w.truth.body_com_offset[0] << ' ' << w.truth.body_com_offset[1] << ' '
+    << w.truth.body_com_offset[2] << "\" mass=\"" << m0 << "\" diaginertia=\"" << m0 * (3 * r_body * r_body + h * h) / 12.0 << ' '
     << m0 * (3 * r_body * r_body + h * h) / 12.0 << ' ' << m0 * r_body * r_body / 2.0 << "\"/>\n";
   // The torso collides with the ground only (conaffinity 0): its contact means overturned.
   x << "      <geom name=\"" << kTorsoGeom << "\" type=\"mesh\" mesh=\"torso\" material=\"body\" contype=\"1\" conaffinity=\"0\"/>\n";
   x << "      <site name=\"" << kImuSite << "\" pos=\"0 0 0\" size=\"0.006\"/>\n";
-  for (const LegSpec& leg : model.legs) write_leg(x, leg, w);
+  for (std::size_t i = 0; i < kLegs; ++i) write_leg(x, model.legs[i], i, w);
   x << "    </body>\n  </worldbody>\n";
   x << "  <actuator>\n";
   for (std::size_t k = 0; k < kJoints; ++k) {

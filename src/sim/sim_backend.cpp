@@ -43,6 +43,7 @@ void check_options(const SimOptions& o) {
   check(std::isfinite(o.slope_deg) && o.slope_deg >= 0.0 && o.slope_deg < 90.0, "slope_deg must be in [0, 90)");
   check(std::isfinite(o.slope_direction_deg), "slope_direction_deg must be finite");
   check(finite_positive(o.foot_friction), "foot_friction must be > 0");
+  for (double b : o.imu_bias) check(std::isfinite(b) && std::abs(b) < 0.2, "imu_bias must be within 0.2 rad");
   try {
     servo::validate(o.servo_control);
   } catch (const servo::ConfigError& e) {
@@ -73,6 +74,7 @@ WorldSpec SimOptions::world() const {
   w.foot_friction = foot_friction;
   w.timestep = physics_step;
   w.noslip_iterations = noslip_iterations;
+  w.truth = truth;
   return w;
 }
 
@@ -80,10 +82,11 @@ struct SimBackend::Impl {
   Impl(const RobotModel& robot, const SimOptions& o, const std::string& mjcf)
       : world(mjcf, robot),
         servos(robot, o.servo_control, o.bus_latency < 0.0 ? o.control_period : o.bus_latency),
-        imu(ImuNoise{o.imu_angle_noise, o.gyro_noise, o.accel_noise}, o.seed),
+        imu(ImuNoise{o.imu_angle_noise, o.gyro_noise, o.accel_noise, o.imu_bias[0], o.imu_bias[1], o.imu_bias[2]}, o.seed),
         dt(o.physics_step),
         steps_per_period(static_cast<long>(std::llround(o.control_period / o.physics_step))),
         overturn_cos(std::cos(deg_to_rad(o.overturn_tilt_deg))) {
+    world.fill_ground(o.truth);
     const WorldSpec w = o.world();
     normal = slope_normal(w);
     uphill = uphill_direction(w);

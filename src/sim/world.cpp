@@ -1,6 +1,7 @@
 #include "hexapod/sim/world.hpp"
 
 #include <cstring>
+#include <random>
 
 #include "hexapod/sim/errors.hpp"
 #include "hexapod/sim/mjcf.hpp"
@@ -72,6 +73,17 @@ void SimWorld::reset_to_stand() {
 void SimWorld::set_joint_positions(const std::array<double, kJoints>& q) {
   for (std::size_t k = 0; k < kJoints; ++k) d_->qpos[qpos_adr_[k]] = q[k];
   mj_kinematics(m_, d_);
+}
+
+void SimWorld::fill_ground(const Perturbation& t) {
+  if (t.ground_roughness <= 0.0) return;
+  const int h = mj_name2id(m_, mjOBJ_HFIELD, kGroundHField);
+  if (h < 0) throw SimError("rough ground: no height field '" + std::string(kGroundHField) + "' in the model");
+  std::mt19937_64 rng(t.ground_seed * 0x9E3779B97F4A7C15ull + 3);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const int n = m_->hfield_nrow[h] * m_->hfield_ncol[h];
+  for (int i = 0; i < n; ++i) m_->hfield_data[m_->hfield_adr[h] + i] = u(rng);
+  mj_forward(m_, d_);
 }
 
 }  // namespace hexapod::sim

@@ -58,7 +58,7 @@ struct Cdr {
 };
 
 // GaitCommand as hexapod_msgs 0.3.0 had it (before motion, linear_*, angular_z and gait): a WALK.
-Bytes old_gait_command() {
+Cdr old_gait_command_cdr(std::uint32_t id) {
   Cdr c;
   c.header();
   c.put<std::uint8_t>(1);  // WALK
@@ -66,28 +66,19 @@ Bytes old_gait_command() {
   c.put<double>(0.03);
   c.put<double>(1.6);
   c.put<std::uint8_t>(3);
-  c.put<std::uint32_t>(7);
+  c.put<std::uint32_t>(id);
   c.put<double>(60.0);
-  return c.b;
+  return c;
 }
+Bytes old_gait_command() { return old_gait_command_cdr(7).b; }
 
-// Today's GaitCommand, a WALK, with 8 bytes more: a newer, longer layout.
+// Today's GaitCommand (0.5.0), a WALK, with 8 bytes more: a newer, longer layout.
 Bytes long_gait_command() {
-  Cdr c;
-  c.header();
-  c.put<std::uint8_t>(1);
-  c.put<double>(0.04);
-  c.put<double>(0.03);
-  c.put<double>(1.6);
-  c.put<std::uint8_t>(3);
-  c.put<std::uint32_t>(8);
-  c.put<double>(60.0);
-  c.put<std::uint8_t>(0);
-  c.put<double>(0.0);
-  c.put<double>(0.0);
-  c.put<double>(0.0);
-  c.put<std::uint8_t>(0);
-  c.put<double>(1.0);
+  Cdr c = old_gait_command_cdr(8);
+  c.put<std::uint8_t>(0);  // motion
+  for (int i = 0; i < 3; ++i) c.put<double>(0.0);  // linear_x, linear_y, angular_z
+  c.put<std::uint8_t>(0);  // gait
+  c.put<double>(1.0);      // what no version has
   return c.b;
 }
 

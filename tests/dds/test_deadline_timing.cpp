@@ -59,7 +59,10 @@ TEST(DeadlineTiming, RequestedMissIsNeverReportedBeforeTheDeadline) {
     std::lock_guard<std::mutex> lock(m);
     taker = &reader;
   }
+  // Both ends: the writer may match the reader before the reader has matched the writer, and
+  // until then the reader drops the writer's samples (2 of 5 lost once under ctest -j2).
   ASSERT_TRUE(writer.wait_for_readers(1, 5s));
+  ASSERT_TRUE(reader.wait_for_writers(1, 5s));
   sensor_msgs::msg::JointState js;
   constexpr int kRounds = 5;
   for (int k = 0; k < kRounds; ++k) {

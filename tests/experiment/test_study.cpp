@@ -3,10 +3,12 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -209,6 +211,46 @@ TEST(StudyCli, MaxSlopeWritesTheIssueColumnsAndAReport) {
   std::stringstream text;
   text << report.rdbuf();
   EXPECT_NE(text.str().find("| none | 90 |"), std::string::npos) << text.str();
+  fs::remove_all(dir);
+}
+
+// Randomised worlds through the command line: each seed one world, the same for every controller
+// (paired), recorded per run in runs.csv; seeds from --first-seed.
+TEST(StudyCli, RandomisedWorldsArePairedAcrossControllersAndRecorded) {
+  const fs::path dir = fs::temp_directory_path() / ("hexapod_world_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  std::string out;
+  const int rc = run_experiment({"--world", "randomised", "--first-seed", "101", "--seeds", "2", "--controllers",
+                                 "none,fuzzy", "--slopes", "10", "--duration", "3", "--csv-every", "0", "--no-plots",
+                                 "--no-render", "--out", dir.string()},
+                                out, std::chrono::seconds(120));
+  ASSERT_EQ(rc, 0) << out;
+  const auto rows = read_csv(dir / "runs.csv");
+  ASSERT_EQ(rows.size(), 1u + 2 * 2) << out;
+  const auto& h = rows[0];
+  const auto col = [&](const char* name) {
+    const auto it = std::find(h.begin(), h.end(), name);
+    EXPECT_NE(it, h.end()) << name;
+    return static_cast<std::size_t>(it - h.begin());
+  };
+  const std::size_t seed = col("seed"), wseed = col("world_seed"), mu = col("world_friction"), rough = col("world_roughness_mm");
+  std::map<std::string, std::string> world_of_seed;  // seed -> every world column
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    EXPECT_EQ(rows[k][wseed], rows[k][seed]);
+    EXPECT_TRUE(rows[k][seed] == "101" || rows[k][seed] == "102") << rows[k][seed];
+    std::string world;
+    for (std::size_t c = wseed; c < rows[k].size(); ++c) world += rows[k][c] + ",";
+    const auto [it, first] = world_of_seed.try_emplace(rows[k][seed], world);
+    if (!first) {
+      EXPECT_EQ(it->second, world) << "controllers of one seed walked in different worlds";
+    }
+    const double friction = std::stod(rows[k][mu]);
+    EXPECT_GE(friction, 0.5);
+    EXPECT_LE(friction, 1.0);
+    EXPECT_LE(std::stod(rows[k][rough]), 5.0);
+  }
+  ASSERT_EQ(world_of_seed.size(), 2u);
+  EXPECT_NE(world_of_seed["101"], world_of_seed["102"]);
   fs::remove_all(dir);
 }
 

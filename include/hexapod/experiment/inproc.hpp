@@ -17,6 +17,7 @@
 #include "hexapod/core/model.hpp"
 #include "hexapod/core/posture.hpp"
 #include "hexapod/servo/config.hpp"
+#include "hexapod/sim/world_draw.hpp"
 #include "record.hpp"
 
 namespace hexapod {
@@ -42,6 +43,7 @@ struct InprocSpec {
   bool by_velocity = false;       // walk at `twist` instead of the paper's step straight ahead
   BodyTwist twist;
   bool footprints = false;        // record the world position of every foot each period
+  sim::WorldDraw world;           // what the physics differ by from the model (nominal: nothing)
 };
 
 // Where the feet were, each period: the footprints of a walk.

@@ -21,6 +21,7 @@
 #include "hexapod/core/model.hpp"
 #include "hexapod/core/posture.hpp"
 #include "inproc.hpp"
+#include "hexapod/sim/world_draw.hpp"
 #include "record.hpp"
 
 namespace hexapod::experiment {
@@ -54,6 +55,8 @@ struct StudyConfig {
   bool by_velocity = false;      // every run walks at `twist` (base_link) instead of the paper's step
   BodyTwist twist;
   bool footprints = false;       // DIR/<stem>_feet.csv per grid run (write_footprints_csv)
+  bool randomised = false;       // each seed draws a world from world_ranges (sim/world_draw.hpp)
+  sim::WorldRanges world_ranges;
 };
 
 struct RunRecord {

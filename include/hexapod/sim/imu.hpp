@@ -24,6 +24,7 @@ struct ImuNoise {
   double angle = 0.0;  // rad
   double gyro = 0.0;   // rad/s
   double accel = 0.0;  // m/s^2
+  double gamma_bias = 0.0, beta_bias = 0.0, phi_bias = 0.0;  // rad, constant: a mounting or calibration error
 };
 
 class ImuModel {

@@ -14,6 +14,8 @@
 // slope is in the XML because MuJoCo 2.2 ignores run-time pose changes of world-fixed geoms.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -21,6 +23,18 @@
 #include "hexapod/core/model.hpp"
 
 namespace hexapod::sim {
+
+// How the simulated robot and ground differ from the description the controller runs (a
+// randomised world, world_draw.hpp): the physics get these, the controller's model does not.
+struct Perturbation {
+  double body_mass_scale = 1.0;                 // m_0 x this
+  std::array<double, kJoints> link_mass_scale;  // m_ij x this, joint order
+  std::array<double, 3> body_com_offset{};      // m, the body's centre of mass in {0}
+  double ground_roughness = 0.0;                // m, the ground's bumps within +-this; 0: a plane
+  std::uint64_t ground_seed = 1;                // which bumps
+  Perturbation() { link_mass_scale.fill(1.0); }
+  bool nominal() const;
+};
 
 struct WorldSpec {
   double slope_deg = 0.0;            // incline, 0 <= slope < 90
@@ -30,6 +44,7 @@ struct WorldSpec {
   double timestep = 0.001;           // s, physics step
   int noslip_iterations = 3;         // MuJoCo's no-slip pass: stops soft-contact creep on slopes
   double armature = 0.002;           // kg m^2, reflected rotor inertia of a geared RX servo (chosen)
+  Perturbation truth;                // nominal: the description itself
   int offscreen_width = 1600;        // largest picture render_png can make
   int offscreen_height = 1200;
 };
@@ -46,6 +61,8 @@ Eigen::Vector3d slope_normal(const WorldSpec& world);
 inline constexpr const char* kTorsoBody = "torso";
 inline constexpr const char* kTorsoGeom = "torso";
 inline constexpr const char* kGroundGeom = "slope";
+inline constexpr const char* kGroundHField = "ground";  // rough ground only
+inline constexpr int kHeightFieldNodes = 161;
 inline constexpr const char* kImuSite = "imu";
 inline constexpr const char* kStandKey = "stand";
 std::string link_body_name(const JointSpec& joint);  // body moved by the joint

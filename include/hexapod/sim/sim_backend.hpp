@@ -44,6 +44,8 @@ struct SimOptions {
   double imu_angle_noise = 0.0035;   // rad, std dev of gamma, beta, phi (about 0.2 deg)
   double gyro_noise = 0.01;          // rad/s, std dev per axis
   double accel_noise = 0.05;         // m/s^2, std dev per axis
+  std::array<double, 3> imu_bias{};  // rad, constant error of gamma, beta, phi (a randomised world's)
+  Perturbation truth;                // masses, body COM, rough ground: what the physics differ by
   double overturn_tilt_deg = 45.0;   // body tilt from the slope normal that counts as overturned
   servo::ServoControl servo_control;  // per servo type: control table and backlash (robot.yaml servo_control)
   double max_catch_up = 0.25;        // s, realtime: the longest wall-clock gap simulated in one read

@@ -9,6 +9,7 @@
 #include <mujoco/mujoco.h>
 
 #include "hexapod/core/model.hpp"
+#include "hexapod/sim/mjcf.hpp"
 
 namespace hexapod::sim {
 
@@ -26,6 +27,9 @@ class SimWorld {
   const mjData* data() const { return d_; }
   mjData* data() { return d_; }
 
+  // Rough ground: the height field's nodes uniform in [0, 1] of its height (2 x roughness, the geom
+  // sits `roughness` below the slope's plane), drawn from t.ground_seed. Nothing for a plane.
+  void fill_ground(const Perturbation& t);
   // Back to the generated standing keyframe; runs mj_forward.
   void reset_to_stand();
   // Puts q (robot joint order) into qpos, leaves the free joint, runs mj_kinematics.
