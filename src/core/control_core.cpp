@@ -31,7 +31,7 @@ ControlCore::ControlCore(const RobotModel& model, ControllerMode mode, const Gai
 }
 
 CommandResult ControlCore::command(GaitCommandType type, const GaitParams& params) {
-  const CommandResult r = gait_.command(type, params, posture_.mode() != ControllerMode::kNone);
+  const CommandResult r = gait_.command(type, params, guard_always_ || posture_.mode() != ControllerMode::kNone);
   if (r.accepted && type == GaitCommandType::kRelax) posture_.reset();
   return r;
 }

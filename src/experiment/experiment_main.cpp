@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -83,7 +84,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 60.0));
   app.add_option("--controllers", controllers,
                  "none | linear-small | linear-large | fuzzy, comma separated; in-process also "
-                 "linear:KPX/KPY/KDX/KDY (custom gains of Eqs. 13-14)")
+                 "guard (no compensation, the step 2 guard on) and linear:KPX/KPY/KDX/KDY (custom gains of Eqs. 13-14)")
       ->delimiter(',')->capture_default_str();
   app.add_option("--out", c.out_dir, "Output directory (created; existing run files are overwritten)")->required();
   app.add_option("--duration", c.duration_s, "Simulated seconds per run")->capture_default_str()->check(CLI::Range(0.5, 600.0));
@@ -186,7 +187,9 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
   const bool by_velocity = vx_opt->count() + vy_opt->count() + yaw_opt->count() > 0;
-  const bool other_walk = by_velocity || gaits.size() != 1 || gaits.front() != "tripod" || world != "nominal" || first_seed != 1;
+  const bool guard = std::find(controllers.begin(), controllers.end(), "guard") != controllers.end();
+  const bool other_walk = by_velocity || gaits.size() != 1 || gaits.front() != "tripod" || world != "nominal" ||
+                          first_seed != 1 || guard;
   if (engine == "auto") engine = (seeds > 1 || max_slope || !gain_sweep.empty() || other_walk) ? "inproc" : "dds";
   if (engine == "inproc" || max_slope || seeds > 1 || !gain_sweep.empty() || other_walk) {
     if (engine == "dds") {  // a study is hundreds of runs: processes and discovery would dominate

@@ -99,6 +99,7 @@ InprocResult run_inproc(const RobotModel& model, const GainSchedule* fuzzy, cons
       return res;
     }
     ControlCore core(model, spec.controller, fuzzy, spec.posture);
+    core.set_guard_always(spec.guard_only);
     hw::SafetyFilter safety(model);
     hw::RobotState state;
     sim.read(0.0, state);

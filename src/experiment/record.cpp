@@ -88,6 +88,8 @@ RunSummary summarize(const std::vector<Row>& rows, double slope_deg, const std::
                            rows[k - 1].contact == r.contact && rows[k + 1].contact == r.contact;
       if (feet >= 3 && settled)
         s.true_min_margin_m = std::isnan(s.true_min_margin_m) ? r.true_margin_m : std::min(s.true_min_margin_m, r.true_margin_m);
+      s.true_min_margin_all_m =
+          std::isnan(s.true_min_margin_all_m) ? r.true_margin_m : std::min(s.true_min_margin_all_m, r.true_margin_m);
       ++true_samples;
       true_below += r.true_margin_m < 0.0 ? 1 : 0;
     }
@@ -128,7 +130,7 @@ void write_run_csv(std::ostream& out, const std::vector<Row>& rows, const RobotM
 const char* const kSummaryColumns =
     "slope_deg,direction_deg,controller,posture_law,seed,overturned,held,min_margin_m,mean_margin_m,"
     "true_min_margin_m,true_unstable_fraction,max_tilt_deg,max_imu_x_deg,distance_m,distance_per_min_m,"
-    "step2_wait_s,walk_time_s,cycles";
+    "step2_wait_s,walk_time_s,cycles,true_min_margin_all_m";
 
 void write_summary_header(std::ostream& out) { out << kSummaryColumns << '\n'; }
 
@@ -138,7 +140,7 @@ void write_summary_line(std::ostream& out, const RunSummary& s) {
       << num(s.mean_margin_m) << ',' << num(s.true_min_margin_m) << ',' << num(s.true_unstable_fraction, "%.4f") << ','
       << num(s.max_tilt_deg, "%.3f") << ',' << num(s.max_imu_x_deg, "%.3f") << ',' << num(s.distance_m, "%.4f") << ','
       << num(s.distance_per_min_m, "%.4f") << ',' << num(s.step2_wait_s, "%.3f") << ',' << num(s.walk_time_s, "%.3f") << ','
-      << s.cycles << '\n';
+      << s.cycles << ',' << num(s.true_min_margin_all_m) << '\n';
 }
 
 }  // namespace hexapod::experiment

@@ -56,6 +56,7 @@ InprocSpec make_spec(const StudyConfig& c, const ControllerSpec& k, double slope
   s.by_velocity = c.by_velocity;
   s.twist = c.twist;
   s.footprints = c.footprints;
+  s.guard_only = k.guard_only;
   // One world per seed, whatever the controller: the comparisons are paired.
   s.world = c.randomised ? sim::draw_world(c.world_ranges, seed) : sim::nominal_world();
   return s;
@@ -89,8 +90,13 @@ std::string parse_controller_spec(const std::string& text, const PostureOptions&
     out.posture.custom = {g[0], g[1], g[2], g[3]};
     return {};
   }
+  if (text == "guard") {
+    out.mode = ControllerMode::kNone;
+    out.guard_only = true;
+    return {};
+  }
   if (!parse_controller(text.c_str(), out.mode) || out.mode == ControllerMode::kLinearCustom)
-    return "unknown controller '" + text + "' (none, linear-small, linear-large, fuzzy, linear:KPX/KPY/KDX/KDY)";
+    return "unknown controller '" + text + "' (none, guard, linear-small, linear-large, fuzzy, linear:KPX/KPY/KDX/KDY)";
   return {};
 }
 

@@ -7,3 +7,8 @@ target_compile_definitions(test_experiment PRIVATE
   HEXAPOD_EXPERIMENT_EXE="$<TARGET_FILE:hexapod_experiment>")
 add_dependencies(test_experiment hexapod_experiment hexapod_gateway hexapod_control hexapod_record)
 gtest_discover_tests(test_experiment DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 150 LABELS experiment)
+
+# The claims report (scripts/claims_report.py): its statistics, and docs/experiments/claims/claims.md
+# regenerated from the committed runs.csv (a hand-edited or stale figure fails).
+add_test(NAME ClaimsReport COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/test_claims_report.py")
+set_tests_properties(ClaimsReport PROPERTIES LABELS "experiment;unit" TIMEOUT 300)

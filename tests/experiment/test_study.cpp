@@ -158,6 +158,32 @@ TEST(Inproc, SeedsChangeTheRunAndTheSameSeedRepeatsIt) {
   EXPECT_NE(a.summary.min_margin_m, c.summary.min_margin_m);
 }
 
+// The guard-only baseline: no compensation, but the step 2 guard waits for the COG as a
+// controlled run does; plain "none" never waits. On 26 deg the tilted body's COG is off the
+// polygon's centroid, so the guard waits for it.
+TEST(Inproc, GuardOnlyWaitsAtStepTwoWhereNoControlWalksOn) {
+  ControllerSpec guard, none;
+  ASSERT_EQ(parse_controller_spec("guard", PostureOptions{}, guard), "");
+  ASSERT_EQ(parse_controller_spec("none", PostureOptions{}, none), "");
+  EXPECT_TRUE(guard.guard_only);
+  EXPECT_EQ(guard.mode, ControllerMode::kNone);
+  EXPECT_FALSE(none.guard_only);
+  InprocSpec spec;
+  spec.slope_deg = 26.0;
+  spec.duration_s = 6.0;
+  spec.controller = ControllerMode::kNone;
+  std::atomic<bool> cancel{false};
+  spec.controller_label = "none";
+  const InprocResult n = run_inproc(robot(), nullptr, spec, cancel);
+  spec.controller_label = "guard";
+  spec.guard_only = true;
+  const InprocResult g = run_inproc(robot(), nullptr, spec, cancel);
+  ASSERT_TRUE(n.ok && g.ok) << n.error << g.error;
+  EXPECT_EQ(n.summary.step2_wait_s, 0.0);
+  EXPECT_GT(g.summary.step2_wait_s, 0.1);
+  EXPECT_LT(g.summary.cycles, n.summary.cycles + 1);
+}
+
 std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
   std::ifstream in(p);
   std::vector<std::vector<std::string>> rows;

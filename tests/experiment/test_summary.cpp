@@ -112,14 +112,16 @@ TEST(Summary, SummaryCsvHasExactlyTheIssueColumns) {
   s.distance_per_min_m = 1.5;
   s.step2_wait_s = 2.25;
   s.walk_time_s = 5.0;
+  s.true_min_margin_all_m = -0.004;
   write_summary_line(out, s);
   // The issue's columns (slope ... cycles) with the study's (direction, law, seed, ground truth,
   // throughput) among them.
   EXPECT_EQ(out.str(),
             "slope_deg,direction_deg,controller,posture_law,seed,overturned,held,min_margin_m,mean_margin_m,"
             "true_min_margin_m,true_unstable_fraction,max_tilt_deg,max_imu_x_deg,distance_m,distance_per_min_m,"
-            "step2_wait_s,walk_time_s,cycles\n"
-            "22,45,linear-large,positional,4,1,0,0.012300,0.045600,-0.002000,0.2500,61.250,54.500,0.1250,1.5000,2.250,5.000,3\n");
+            "step2_wait_s,walk_time_s,cycles,true_min_margin_all_m\n"
+            "22,45,linear-large,positional,4,1,0,0.012300,0.045600,-0.002000,0.2500,61.250,54.500,0.1250,1.5000,2.250,5.000,3,"
+            "-0.004000\n");
 }
 
 TEST(Summary, RunCsvHasOneLinePerStabilitySampleAndNamesTheLegs) {

@@ -45,7 +45,8 @@ TEST(ManyParticipants, ThirteenOnThePlainLoopbackProfileAllFindEachOther) {
   for (int i = 1; i <= kRobots; ++i)
     commands.push_back(ctx.create_reader<hexapod_msgs::msg::JointCommand>("/r" + std::to_string(i) + "/joint_commands",
                                                                            profiles::kCommandStream.reader));
-  // A late joiner may wait for the others' next announcement (3 s) on a loaded machine.
+  // A late joiner may wait for the others' next announcement (250 ms in the profiles) and a lost
+  // packet's repeat on a loaded machine.
   std::set<int> commanding;
   const auto end = Clock::now() + std::chrono::seconds(20);
   // Two /diagnostics writers per robot: its gateway's and its control's.

@@ -101,8 +101,8 @@ Child monitor(const std::string& ns) {
   o.ros_namespace = ns;
   o.profile = kProfile;
   auto argv = service_args("hexapod_monitor", o);
-  // 6 s: longer than Fast DDS's 3 s participant announcement period, so a discovery packet lost
-  // on a loaded machine is repeated before the monitor ends.
+  // 6 s: many participant announcement periods (250 ms in the profiles), so a discovery packet
+  // lost on a loaded machine is repeated before the monitor ends.
   argv.insert(argv.end(), {"--json", "--duration", "6", "--refresh", "0.5"});
   return Child(argv, dds::test::temp_path("monitor_" + ns + ".err"), dds::test::temp_path("monitor_" + ns + ".out"));
 }

@@ -24,8 +24,8 @@ TEST_F(Loop, WalkCommandCyclesThroughTheGaitStepsAndTheMonitorSeesIt) {
   start_control();
   ASSERT_EQ(cmd({"stand"}), 0);
   ASSERT_EQ(cmd({"walk", "--controller", "linear-small", "--gait-period", "0.8"}), 0);
-  // The monitor runs past one participant announcement period (3 s): a discovery packet lost
-  // under load is repeated within it.
+  // The monitor runs past many participant announcement periods (250 ms in the profiles): a
+  // discovery packet lost under load is repeated within it.
   Child monitor(
       {bin("hexapod_monitor"), "--profile", "hexapod_participant_loopback", "--json", "--duration", "4.5", "--refresh", "0.5"},
       dds::test::temp_path("monitor.err"), dds::test::temp_path("monitor.out"));

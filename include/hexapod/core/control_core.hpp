@@ -43,6 +43,9 @@ class ControlCore {
 
   CommandResult command(GaitCommandType type, const GaitParams& params);
   void set_controller(ControllerMode mode);
+  // The step 2 guard (Fig. 20) runs with any controller; on: also with none (the study's
+  // guard-only baseline, which tells the guard's share from the compensation's).
+  void set_guard_always(bool on) { guard_always_ = on; }
   // Sensor data missing: the gait holds its stance and reports the fault until a new command.
   void sensor_fault(const char* reason) { gait_.fault(reason); }
 
@@ -65,6 +68,7 @@ class ControlCore {
   const RobotModel& model_;
   Gait gait_;
   PostureController posture_;
+  bool guard_always_ = false;
   RobotFrames frames_;
   FootTargets feet_;
   JointVector q_last_{};

@@ -44,6 +44,7 @@ struct InprocSpec {
   BodyTwist twist;
   bool footprints = false;        // record the world position of every foot each period
   sim::WorldDraw world;           // what the physics differ by from the model (nominal: nothing)
+  bool guard_only = false;        // the step 2 guard with no controller (ControlCore::set_guard_always)
 };
 
 // Where the feet were, each period: the footprints of a walk.

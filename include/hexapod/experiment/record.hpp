@@ -56,6 +56,7 @@ struct RunSummary {
   // feet down, the same feet as the rows before and after: not the tripod's swap instants), and
   // the fraction of rows with the COM outside the feet in contact (every row counted).
   double true_min_margin_m = kNaN, true_unstable_fraction = kNaN;
+  double true_min_margin_all_m = kNaN;  // the same over every walking sample, the swaps' slivers included
   double max_tilt_deg = kNaN;     // angle off the slope normal (the overturn criterion), whole run
   double max_imu_x_deg = kNaN;    // |IMU X angle| (absolute, as the paper's Figs. 24 and 26), whole run
   double distance_m = kNaN;

@@ -31,9 +31,11 @@ struct ControllerSpec {
   ControllerMode mode = ControllerMode::kNone;
   PostureOptions posture;
   GaitKind gait = GaitKind::kTripod;  // a gait other than the tripod is named in the label: "fuzzy ripple"
+  bool guard_only = false;            // "guard": no compensation, the step 2 guard on
 };
 
-// Parses a controller name or "linear:KPX/KPY/KDX/KDY" (custom gains, Eqs. 13-14 units). The
+// Parses a controller name, "guard" (no compensation, the step 2 guard on: the baseline that
+// isolates the guard) or "linear:KPX/KPY/KDX/KDY" (custom gains, Eqs. 13-14 units). The
 // posture law applies to all of them. Returns the reason on failure, empty on success.
 std::string parse_controller_spec(const std::string& text, const PostureOptions& base, ControllerSpec& out);
 
