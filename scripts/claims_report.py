@@ -27,6 +27,7 @@ import sys
 
 import numpy as np
 
+BEGIN, END = "<!-- claims_report.py: begin -->", "<!-- claims_report.py: end -->"
 COMPARISONS = [  # (controller, comparator): the paper's claims and the baselines that isolate them
     ("fuzzy", "none"), ("fuzzy", "guard"), ("guard", "none"), ("fuzzy", "linear-small"), ("fuzzy", "linear-large"),
 ]
@@ -212,6 +213,9 @@ def report(runs, proto):
         return f"{e:.1f} [{lo:.1f}, {hi:.1f}]" + (" (beyond the tested slopes)" if e < lo_s or e > hi_s else "")
 
     fifty = {}  # (controller, heading) -> (kind, estimate, [bootstrap values])
+    headline = ["| heading | fuzzy's 50 % climb slope (deg) | - no control | - guard only | - linear PD, small gains | - linear PD, large gains |",
+                "|---:|---|---|---|---|---|"]
+    headline_cells = {}
     for c in controllers:
         for h in headings:
             kind, s50, s90, x, y = fit_slopes(c, h)
@@ -253,28 +257,49 @@ def report(runs, proto):
                 else:
                     cell = "not estimable in the tested range"
             out.append(f"| {h:g} | {a} - {b} | {cell} |")
+            headline_cells[(h, a, b)] = cell
+    for h in headings:
+        if ("fuzzy", h) not in fifty:
+            continue
+        kind, e, boot = fifty[("fuzzy", h)]
+        row = [shown(kind, e, boot)] + [headline_cells.get((h, "fuzzy", b), "-") for b in ("none", "guard", "linear-small", "linear-large")]
+        headline.append(f"| {h:g} | " + " | ".join(row) + " |")
+    out += ["", "### The README's table", ""] + headline
     out.append("")
-    return "\n".join(out)
+    return "\n".join(out), "\n".join(headline)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("dir")
     ap.add_argument("--protocol", default=os.path.join(os.path.dirname(__file__), "..", "config", "study_protocol.yaml"))
-    ap.add_argument("--check", action="store_true", help="compare with DIR/claims.md instead of writing it")
+    ap.add_argument("--check", action="store_true", help="compare with DIR/claims.md (and --readme) instead of writing")
+    ap.add_argument("--readme", help="also the table between the claims markers of this file (the README)")
     args = ap.parse_args()
-    text = report(load_runs(os.path.join(args.dir, "runs.csv")), load_protocol(args.protocol))
+    text, headline = report(load_runs(os.path.join(args.dir, "runs.csv")), load_protocol(args.protocol))
     path = os.path.join(args.dir, "claims.md")
+    readme_old = readme_new = None
+    if args.readme:
+        readme_old = open(args.readme).read()
+        begin, end = readme_old.find(BEGIN), readme_old.find(END)
+        if begin < 0 or end < begin:
+            print(f"claims_report: {args.readme} has no {BEGIN} ... {END} block", file=sys.stderr)
+            return 2
+        readme_new = readme_old[:begin + len(BEGIN)] + "\n" + headline + "\n" + readme_old[end:]
     if args.check:
         old = open(path).read() if os.path.exists(path) else ""
-        if old != text:
-            print(f"claims_report: {path} is not what {args.dir}/runs.csv gives; regenerate it with "
-                  f"scripts/claims_report.py {args.dir}", file=sys.stderr)
+        stale = [p for p, a, b in ((path, old, text), (args.readme, readme_old, readme_new)) if p and a != b]
+        if stale:
+            print(f"claims_report: {', '.join(stale)} not what {args.dir}/runs.csv gives; regenerate with "
+                  f"scripts/claims_report.py {args.dir}" + (f" --readme {args.readme}" if args.readme else ""), file=sys.stderr)
             return 1
-        print(f"claims_report: {path} matches the data")
+        print(f"claims_report: {path} matches the data" + (f", and so does {args.readme}" if args.readme else ""))
         return 0
     with open(path, "w") as f:
         f.write(text)
+    if args.readme:
+        with open(args.readme, "w") as f:
+            f.write(readme_new)
     print(text)
     return 0
 

@@ -20,5 +20,7 @@ t0=$SECONDS
   --controllers none,guard,linear-small,linear-large,fuzzy --slopes 18,22,26,28 --slope-directions 0,45,90 \
   --duration 16 --out "$out" 2> "$out/study.log" || { tail -20 "$out/study.log" >&2; exit 1; }
 tail -1 "$out/study.log" >&2
-/usr/bin/python3 "$root/scripts/claims_report.py" "$out" > /dev/null
+readme=()
+[ "$out" -ef "$root/docs/experiments/claims" ] && readme=(--readme "$root/README.md")  # the committed study writes the README's table
+/usr/bin/python3 "$root/scripts/claims_report.py" "$out" "${readme[@]}" > /dev/null
 echo "claims study: $out/claims.md, $((SECONDS - t0)) s" >&2

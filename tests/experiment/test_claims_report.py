@@ -50,10 +50,10 @@ class Logistic(unittest.TestCase):
 
 
 class CommittedReport(unittest.TestCase):
-    def test_claims_md_is_what_the_committed_runs_give(self):
+    def test_claims_md_and_the_readmes_table_are_what_the_committed_runs_give(self):
         d = os.path.join(ROOT, "docs", "experiments", "claims")
-        r = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "claims_report.py"), d, "--check"],
-                           capture_output=True, text=True, timeout=300)
+        r = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "claims_report.py"), d, "--check",
+                            "--readme", os.path.join(ROOT, "README.md")], capture_output=True, text=True, timeout=300)
         self.assertEqual(r.returncode, 0, r.stderr)
 
     def test_a_changed_number_is_caught(self):

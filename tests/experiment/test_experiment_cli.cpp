@@ -119,7 +119,8 @@ TEST(ExperimentRun, TinyGridWritesEveryOutput) {
   const std::vector<std::string> columns{"slope_deg", "direction_deg", "controller", "posture_law", "seed", "overturned",
                                          "held", "min_margin_m", "mean_margin_m", "true_min_margin_m",
                                          "true_unstable_fraction", "max_tilt_deg", "max_imu_x_deg", "distance_m",
-                                         "distance_per_min_m", "step2_wait_s", "walk_time_s", "cycles"};
+                                         "distance_per_min_m", "step2_wait_s", "walk_time_s", "cycles",
+                                         "true_min_margin_all_m"};
   EXPECT_EQ(summary[0], columns);
   const std::string report = slurp(dir / "report.md");
   std::size_t row = 1;
@@ -130,7 +131,7 @@ TEST(ExperimentRun, TinyGridWritesEveryOutput) {
       EXPECT_EQ(summary[row][0], slope);
       EXPECT_EQ(summary[row][2], ctrl);
       EXPECT_TRUE(summary[row][5] == "0" || summary[row][5] == "1");
-      EXPECT_GE(std::stoi(summary[row].back()), 0);  // cycles: an integer (a held gait completes none)
+      EXPECT_GE(std::stoi(summary[row][17]), 0);  // cycles: an integer (a held gait completes none)
       ++row;
       const std::string stem = "slope" + slope + "_" + ctrl;
       const auto rows = read_csv(dir / (stem + ".csv"));
