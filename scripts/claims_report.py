@@ -24,12 +24,18 @@ import csv
 import math
 import os
 import sys
+import zlib
 
 import numpy as np
 
 BEGIN, END = "<!-- claims_report.py: begin -->", "<!-- claims_report.py: end -->"
 COMPARISONS = [  # (controller, comparator): the paper's claims and the baselines that isolate them
+    ("fuzzy-tuned", "none"), ("fuzzy-tuned", "guard"), ("fuzzy-tuned", "linear-tuned"), ("linear-tuned", "none"),
     ("fuzzy", "none"), ("fuzzy", "guard"), ("guard", "none"), ("fuzzy", "linear-small"), ("fuzzy", "linear-large"),
+]
+HEADLINE = [  # the README's table: (controller, its comparators)
+    ("fuzzy-tuned", ("none", "guard", "linear-tuned")),
+    ("fuzzy", ("none", "guard", "linear-large")),
 ]
 
 
@@ -84,6 +90,11 @@ def verdict(lo, hi, sesoi):
     return "inconclusive"
 
 
+def stream(seed, key):
+    """A bootstrap stream of its own per figure: adding a comparison leaves the others' intervals alone."""
+    return np.random.default_rng([seed, zlib.crc32(key.encode())])
+
+
 def paired(diffs, rng, resamples):
     d = np.asarray(diffs, dtype=float)
     idx = rng.integers(0, len(d), size=(resamples, len(d)))
@@ -114,7 +125,6 @@ def climb_slope(a, b, p):
 
 
 def report(runs, proto):
-    rng = np.random.default_rng(proto["seed"])
     slopes = sorted({k[0] for k in runs})
     headings = sorted({k[1] for k in runs})
     controllers = sorted({k[2] for k in runs})
@@ -139,19 +149,19 @@ def report(runs, proto):
                 if not pairs:
                     continue
                 d = [x["climbed"] - y["climbed"] for x, y in pairs]
-                m, lo, hi = paired(d, rng, proto["resamples"])
+                m, lo, hi = paired(d, stream(proto["seed"], f"{s}/{h}/{a}/{b}/climbed"), proto["resamples"])
                 cells.append(f"{m:+.2f} [{lo:+.2f}, {hi:+.2f}] {verdict(lo, hi, proto['climb_rate'])}")
                 sp = [(x["speed"], y["speed"]) for x, y in pairs if math.isfinite(x["speed"]) and math.isfinite(y["speed"])]
                 if sp:
                     ref = abs(np.mean([y for _, y in sp]))
-                    m, lo, hi = paired([x - y for x, y in sp], rng, proto["resamples"])
+                    m, lo, hi = paired([x - y for x, y in sp], stream(proto["seed"], f"{s}/{h}/{a}/{b}/speed"), proto["resamples"])
                     cells.append(f"{m:+.3f} [{lo:+.3f}, {hi:+.3f}] {verdict(lo, hi, proto['speed_fraction'] * max(ref, 1e-9))}")
                 else:
                     cells.append("-")
                 for metric in ("margin", "settled"):  # the filtered variant beside, never instead
                     mg = [(x[metric], y[metric]) for x, y in pairs if math.isfinite(x[metric]) and math.isfinite(y[metric])]
                     if len(mg) >= 2:
-                        m, lo, hi = paired([x - y for x, y in mg], rng, proto["resamples"])
+                        m, lo, hi = paired([x - y for x, y in mg], stream(proto["seed"], f"{s}/{h}/{a}/{b}/{metric}"), proto["resamples"])
                         cells.append(f"{m:+.1f} [{lo:+.1f}, {hi:+.1f}] {verdict(lo, hi, proto['margin_mm'])} (n = {len(mg)})")
                     else:
                         cells.append(f"- (n = {len(mg)})")
@@ -163,7 +173,8 @@ def report(runs, proto):
             "| controller | heading | climbed per slope | 50 % climb slope (deg) | 90 % climb slope (deg) |",
             "|---|---:|---|---|---|"]
     lo_s, hi_s = slopes[0], slopes[-1]
-    picks = [rng.choice(np.array(seeds), size=len(seeds), replace=True) for _ in range(max(200, proto["resamples"] // 10))]
+    pick_rng = stream(proto["seed"], "climb-slope-worlds")  # the same world resamples for every controller
+    picks = [pick_rng.choice(np.array(seeds), size=len(seeds), replace=True) for _ in range(max(200, proto["resamples"] // 10))]
 
     def fit_slopes(c, h, world_pick=None):
         """(kind, 50 %, 90 %, x, y): kind fit, or below/above (climbed at no tested slope / at every
@@ -213,8 +224,8 @@ def report(runs, proto):
         return f"{e:.1f} [{lo:.1f}, {hi:.1f}]" + (" (beyond the tested slopes)" if e < lo_s or e > hi_s else "")
 
     fifty = {}  # (controller, heading) -> (kind, estimate, [bootstrap values])
-    headline = ["| heading | fuzzy's 50 % climb slope (deg) | - no control | - guard only | - linear PD, small gains | - linear PD, large gains |",
-                "|---:|---|---|---|---|---|"]
+    headline = ["| controller | heading | its 50 % climb slope (deg) | - no control | - guard only | - linear PD (tuned, or the paper's large gains) |",
+                "|---|---:|---|---|---|---|"]
     headline_cells = {}
     for c in controllers:
         for h in headings:
@@ -258,12 +269,14 @@ def report(runs, proto):
                     cell = "not estimable in the tested range"
             out.append(f"| {h:g} | {a} - {b} | {cell} |")
             headline_cells[(h, a, b)] = cell
-    for h in headings:
-        if ("fuzzy", h) not in fifty:
-            continue
-        kind, e, boot = fifty[("fuzzy", h)]
-        row = [shown(kind, e, boot)] + [headline_cells.get((h, "fuzzy", b), "-") for b in ("none", "guard", "linear-small", "linear-large")]
-        headline.append(f"| {h:g} | " + " | ".join(row) + " |")
+    for c, comparators in HEADLINE:
+        for h in headings:
+            if (c, h) not in fifty:
+                continue
+            kind, e, boot = fifty[(c, h)]
+            row = [shown(kind, e, boot)] + [f"{headline_cells.get((h, c, b), '-')} ({b})" if b.startswith("linear") else
+                                            headline_cells.get((h, c, b), "-") for b in comparators]
+            headline.append(f"| {c} | {h:g} | " + " | ".join(row) + " |")
     out += ["", "### The README's table", ""] + headline
     out.append("")
     return "\n".join(out), "\n".join(headline)
