@@ -2,6 +2,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -14,6 +16,9 @@ namespace hexapod::dds {
 namespace {
 
 std::atomic<std::uint64_t> g_oversized{0};
+// Set at exit, before spdlog's statics go: Fast DDS's logging thread can outlive them (a process
+// that ends 20 ms after a rejected profile file crashed in spdlog's freed sink, 1 run in 3).
+std::atomic<bool> g_exiting{false};
 
 class RateLimitedConsumer final : public eprosima::fastdds::dds::LogConsumer {
  public:
@@ -38,6 +43,10 @@ class RateLimitedConsumer final : public eprosima::fastdds::dds::LogConsumer {
     }
     const std::string text = "Fast DDS " + category + ": " + e.message +
                              (held > 0 ? " (" + std::to_string(held) + " similar held back)" : "");
+    if (g_exiting.load()) {  // spdlog may be gone: plain stderr
+      std::fprintf(stderr, "%s\n", text.c_str());
+      return;
+    }
     if (e.kind == Kind::Error)
       spdlog::error("{}", text);
     else if (e.kind == Kind::Warning)
@@ -63,6 +72,14 @@ void install_fastdds_log() {
   std::call_once(once, [] {
     eprosima::fastdds::dds::Log::ClearConsumers();
     eprosima::fastdds::dds::Log::RegisterConsumer(std::make_unique<RateLimitedConsumer>());
+    // spdlog's registry exists before this handler is registered, so the handler runs before the
+    // registry's destructor: Fast DDS's log thread is drained and stopped while spdlog still works.
+    spdlog::default_logger();
+    std::atexit([] {
+      eprosima::fastdds::dds::Log::Flush();
+      g_exiting = true;
+      eprosima::fastdds::dds::Log::KillThread();
+    });
   });
 }
 
