@@ -10,10 +10,13 @@ from the committed CSV and compare. With --check it writes nothing and exits 1 i
 differs from what the data gives.
 
 For each slope and heading, and each pair (controller, comparator): the per-world differences of
-  climbed      1 if the run climbed (not overturned, never held, enough cycles and progress), else 0
-  speed        distance per minute (m/min) while walking
+  climbed      1 if the run did the protocol's fixed task (walked its distance along the heading in
+               the time limit, never overturned or held), else 0
+  time         seconds to do the task, worlds where both did it
   margin       the true minimum margin over every walking sample (mm), worlds where neither overturned;
                beside it the same over settled supports only (the swaps' 20 ms slivers left out)
+  outside      seconds with the centre of mass outside the feet per metre walked (s/m), worlds where
+               both walked at least 1 cm forward
 with a paired bootstrap 95 % interval over the worlds and the protocol's verdict: "equal" (the
 interval inside +-SESOI), "inconclusive" (it crosses +-SESOI), "higher"/"lower" (entirely beyond).
 Per controller and heading: P(climb) against slope by a logistic fit (a weak ridge keeps it finite
@@ -32,10 +35,11 @@ BEGIN, END = "<!-- claims_report.py: begin -->", "<!-- claims_report.py: end -->
 COMPARISONS = [  # (controller, comparator): the paper's claims and the baselines that isolate them
     ("fuzzy-tuned", "none"), ("fuzzy-tuned", "guard"), ("fuzzy-tuned", "linear-tuned"), ("linear-tuned", "none"),
     ("fuzzy", "none"), ("fuzzy", "guard"), ("guard", "none"), ("fuzzy", "linear-small"), ("fuzzy", "linear-large"),
+    ("linear-small", "none"),
 ]
 HEADLINE = [  # the README's table: (controller, its comparators)
     ("fuzzy-tuned", ("none", "guard", "linear-tuned")),
-    ("fuzzy", ("none", "guard", "linear-large")),
+    ("fuzzy", ("none", "guard", "linear-small")),
 ]
 
 
@@ -51,7 +55,8 @@ def load_protocol(path):
     m = re.search(r"bootstrap:\s*\{resamples:\s*(\d+),\s*seed:\s*(\d+)\}", text)
     if not m:
         sys.exit(f"claims_report: {path}: no bootstrap: {{resamples: N, seed: S}}")
-    return {"margin_mm": num("true_min_margin_mm"), "speed_fraction": num("speed_fraction"),
+    return {"margin_mm": num("true_min_margin_mm"), "time_fraction": num("task_time_fraction"),
+            "outside_s_per_m": num("outside_s_per_m"), "task_m": num("distance_m"), "time_limit_s": num("time_limit_s"),
             "climb_rate": num("climb_rate"), "climb_slope_deg": num("climb_slope_deg"),
             "resamples": int(m.group(1)), "seed": int(m.group(2))}
 
@@ -74,9 +79,11 @@ def load_runs(path):
     runs = {}
     for r in rows:
         key = (float(r["slope_deg"]), float(r["direction_deg"]), r["controller"], int(r["seed"]))
-        runs[key] = {"climbed": float(r["climbed"]), "speed": number(r["distance_per_min_m"]),
+        runs[key] = {"climbed": float(r["climbed"]), "time": number(r.get("task_time_s")) if r["climbed"] == "1" else math.nan,
+                     "outside": number(r.get("outside_s_per_m")),
                      "margin": 1e3 * number(r.get("true_min_margin_all_m", "nan")),
-                     "settled": 1e3 * number(r["true_min_margin_m"]), "overturned": r["overturned"] == "1"}
+                     "settled": 1e3 * number(r["true_min_margin_m"]), "overturned": r["overturned"] == "1",
+                     "held": r["held"] == "1"}
     return runs
 
 
@@ -133,12 +140,13 @@ def report(runs, proto):
            f"{len(runs)} runs: slopes {', '.join('%g' % s for s in slopes)} deg, headings "
            f"{', '.join('%g' % h for h in headings)} deg, {len(seeds)} worlds (seeds {seeds[0]}-{seeds[-1]}), "
            f"controllers {', '.join(controllers)}. Paired over worlds, 95 % bootstrap intervals "
-           f"({proto['resamples']} resamples). SESOI: climb rate {proto['climb_rate']:.2f}, speed "
-           f"{100 * proto['speed_fraction']:.0f} % of the comparator's, true minimum margin {proto['margin_mm']:g} mm, "
-           f"climb slope {proto['climb_slope_deg']:g} deg.", ""]
+           f"({proto['resamples']} resamples). The task: walk {proto['task_m']:g} m along the heading within "
+           f"{proto['time_limit_s']:g} s of simulated time. SESOI: climb rate {proto['climb_rate']:.2f}, time to finish "
+           f"{100 * proto['time_fraction']:.0f} % of the comparator's, true minimum margin {proto['margin_mm']:g} mm, "
+           f"time outside the feet {proto['outside_s_per_m']:g} s/m, climb slope {proto['climb_slope_deg']:g} deg.", ""]
     out += ["## Paired differences", "",
-            "| slope | heading | controller - comparator | climbed (share) | speed (m/min) | true min margin, all walking samples (mm) | the same, settled supports only (mm) |",
-            "|---:|---:|---|---|---|---|---|"]
+            "| slope | heading | controller - comparator | task done (share) | time to finish (s) | true min margin, all walking samples (mm) | the same, settled supports only (mm) | COM outside the feet (s/m) |",
+            "|---:|---:|---|---|---|---|---|---|"]
     for s in slopes:
         for h in headings:
             for a, b in COMPARISONS:
@@ -151,21 +159,30 @@ def report(runs, proto):
                 d = [x["climbed"] - y["climbed"] for x, y in pairs]
                 m, lo, hi = paired(d, stream(proto["seed"], f"{s}/{h}/{a}/{b}/climbed"), proto["resamples"])
                 cells.append(f"{m:+.2f} [{lo:+.2f}, {hi:+.2f}] {verdict(lo, hi, proto['climb_rate'])}")
-                sp = [(x["speed"], y["speed"]) for x, y in pairs if math.isfinite(x["speed"]) and math.isfinite(y["speed"])]
-                if sp:
-                    ref = abs(np.mean([y for _, y in sp]))
-                    m, lo, hi = paired([x - y for x, y in sp], stream(proto["seed"], f"{s}/{h}/{a}/{b}/speed"), proto["resamples"])
-                    cells.append(f"{m:+.3f} [{lo:+.3f}, {hi:+.3f}] {verdict(lo, hi, proto['speed_fraction'] * max(ref, 1e-9))}")
-                else:
-                    cells.append("-")
-                for metric in ("margin", "settled"):  # the filtered variant beside, never instead
+                tm = [(x["time"], y["time"]) for x, y in pairs if math.isfinite(x["time"]) and math.isfinite(y["time"])]
+                sesoi = {"margin": proto["margin_mm"], "settled": proto["margin_mm"], "outside": proto["outside_s_per_m"],
+                         "time": proto["time_fraction"] * (abs(np.mean([y for _, y in tm])) if tm else 0.0)}
+                for metric, fmt in (("time", "%+.1f"), ("margin", "%+.1f"), ("settled", "%+.1f"), ("outside", "%+.2f")):
                     mg = [(x[metric], y[metric]) for x, y in pairs if math.isfinite(x[metric]) and math.isfinite(y[metric])]
-                    if len(mg) >= 2:
+                    if len(mg) >= 2:  # the filtered margin beside the unfiltered one, never instead
                         m, lo, hi = paired([x - y for x, y in mg], stream(proto["seed"], f"{s}/{h}/{a}/{b}/{metric}"), proto["resamples"])
-                        cells.append(f"{m:+.1f} [{lo:+.1f}, {hi:+.1f}] {verdict(lo, hi, proto['margin_mm'])} (n = {len(mg)})")
+                        cells.append(f"{fmt % m} [{fmt % lo}, {fmt % hi}] {verdict(lo, hi, sesoi[metric])} (n = {len(mg)})")
                     else:
                         cells.append(f"- (n = {len(mg)})")
                 out.append(f"| {s:g} | {h:g} | {a} - {b} | " + " | ".join(cells) + " |")
+    out += ["", "## Headline: 26 deg uphill", "",
+            f"Heading 0, the {len(seeds)} worlds of the test set; counts of worlds.", "",
+            "| controller | task done | overturned | held (guard timeout) | time to finish (s, median of those done) | COM outside the feet (s/m, median) |",
+            "|---|---:|---:|---:|---:|---:|"]
+    for c in controllers:
+        g = [runs[(26.0, 0.0, c, k)] for k in seeds if (26.0, 0.0, c, k) in runs]
+        if not g:
+            continue
+        times = [r["time"] for r in g if math.isfinite(r["time"])]
+        outside = [r["outside"] for r in g if math.isfinite(r["outside"])]
+        med = lambda v, f: (f % float(np.median(v))) if v else "-"  # noqa: E731
+        out.append(f"| {c} | {int(sum(r['climbed'] for r in g))}/{len(g)} | {sum(r['overturned'] for r in g)}/{len(g)} | "
+                   f"{sum(r['held'] for r in g)}/{len(g)} | {med(times, '%.1f')} | {med(outside, '%.2f')} |")
     out += ["", "## Climb probability against slope", "",
             "Logistic fits of climbed (0/1) on slope per controller and heading; the intervals resample the "
             "worlds, the same resamples for every controller, so the differences below are paired. A slope "
@@ -224,7 +241,7 @@ def report(runs, proto):
         return f"{e:.1f} [{lo:.1f}, {hi:.1f}]" + (" (beyond the tested slopes)" if e < lo_s or e > hi_s else "")
 
     fifty = {}  # (controller, heading) -> (kind, estimate, [bootstrap values])
-    headline = ["| controller | heading | its 50 % climb slope (deg) | - no control | - guard only | - linear PD (tuned, or the paper's large gains) |",
+    headline = ["| controller | heading | its 50 % climb slope (deg) | - no control | - guard only | - linear PD (tuned, or the paper's gains) |",
                 "|---|---:|---|---|---|---|"]
     headline_cells = {}
     for c in controllers:

@@ -19,7 +19,7 @@ run() {  # name, options...
   local t0=$SECONDS
   echo "== $name: hexapod_experiment $*" >&2
   rm -rf "${out:?}/$name"
-  "$exe" --engine inproc --jobs 2 --no-render --no-plots --gaits "$gaits" --out "$out/$name" "$@" 2> "$out/$name.log" \
+  "$exe" --engine inproc --world nominal --jobs 2 --no-render --no-plots --gaits "$gaits" --out "$out/$name" "$@" 2> "$out/$name.log" \
     || { tail -20 "$out/$name.log" >&2; exit 1; }
   tail -1 "$out/$name.log" >&2
   echo "   $((SECONDS - t0)) s" >&2
