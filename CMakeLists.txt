@@ -39,7 +39,7 @@ if(HEXAPOD_FUZZERS)
   # Every library the fuzzers link is compiled with the fuzzer's coverage and the sanitizers.
   add_compile_options(-g -O1 -fno-omit-frame-pointer -fno-sanitize-recover=all -fsanitize=fuzzer-no-link,address,undefined)
   add_link_options(-fsanitize=address,undefined)
-  foreach(area core servo hw protocol emulator msgs dds)
+  foreach(area core servo hw protocol dynamixel emulator msgs dds)
     add_subdirectory(src/${area})
   endforeach()
   add_subdirectory(fuzz)
@@ -47,7 +47,7 @@ if(HEXAPOD_FUZZERS)
 endif()
 
 # One folder per target, in dependency order (README: the architecture table).
-foreach(area core fuzzy servo hw proc protocol dynamixel emulator sim msgs dds mcap urdf service apps record experiment interop)
+foreach(area core fuzzy servo hw supervisor proc protocol dynamixel emulator sim msgs dds mcap urdf service apps record experiment interop)
   add_subdirectory(src/${area})
 endforeach()
 

@@ -13,6 +13,35 @@
 # And the direction: the top-level CMakeLists.txt adds the folders in dependency order, and a
 # library may link only project libraries of folders added before its own, so a dependency that
 # points up the stack (core linking service, say) stops the configure with the pair named.
+# Within that order, each folder may link only the folders its entry in HexapodLayers.cmake
+# names (the README's table): an edge the table lacks stops the configure too.
+
+include("${CMAKE_CURRENT_LIST_DIR}/HexapodLayers.cmake")
+
+# Stops the configure if target `name` of folder `area` links a project library that the layer
+# table does not allow it (deps: what it links; non-project names are skipped).
+function(hexapod_check_layers name area)
+  if(NOT DEFINED HEXAPOD_LAYER_${area})
+    message(FATAL_ERROR "${name} (src/${area}): src/${area} has no entry in the layer table (cmake/HexapodLayers.cmake)")
+  endif()
+  foreach(dep IN LISTS ARGN)
+    if(NOT dep MATCHES "^hexapod_" OR dep STREQUAL "hexapod_warnings" OR NOT TARGET ${dep})
+      continue()
+    endif()
+    get_target_property(dep_area ${dep} HEXAPOD_AREA)
+    if(NOT dep_area)
+      message(FATAL_ERROR "${name} (src/${area}) links ${dep}, which belongs to no folder of the layer table")
+    endif()
+    if(NOT dep_area STREQUAL area AND NOT dep_area IN_LIST HEXAPOD_LAYER_${area})
+      set(allowed "${HEXAPOD_LAYER_${area}}")
+      if(NOT allowed)
+        set(allowed "no project folder")
+      endif()
+      message(FATAL_ERROR "${name} (src/${area}) links ${dep} (src/${dep_area}), which the layer table does not allow: "
+        "src/${area} may depend on ${allowed} (cmake/HexapodLayers.cmake, README.md's architecture table)")
+    endif()
+  endforeach()
+endfunction()
 
 # The include root of one area's public headers, created at configure time.
 function(hexapod_include_root area out_var)
@@ -35,9 +64,10 @@ function(hexapod_library name)
         "depend only on the folders before its own in the top-level CMakeLists.txt (dependency order)")
     endif()
   endforeach()
+  hexapod_check_layers(${name} ${arg_AREA} ${arg_PUBLIC} ${arg_PRIVATE})
   add_library(${name} STATIC ${arg_SOURCES})
   add_library(hexapod::${arg_AREA} ALIAS ${name})
-  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${arg_AREA})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${arg_AREA} HEXAPOD_AREA ${arg_AREA})
   if(EXISTS "${PROJECT_SOURCE_DIR}/include/hexapod/${arg_AREA}")
     hexapod_include_root(${arg_AREA} root)
     target_include_directories(${name} PUBLIC
@@ -49,9 +79,11 @@ function(hexapod_library name)
   install(TARGETS ${name} EXPORT hexapodTargets ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}" COMPONENT dev)
 endfunction()
 
-# An executable of the project, installed into bin/.
+# An executable of the project, installed into bin/; its folder's layer-table entry applies.
 function(hexapod_executable name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBS")
+  get_filename_component(area "${CMAKE_CURRENT_SOURCE_DIR}" NAME)
+  hexapod_check_layers(${name} ${area} ${arg_LIBS})
   add_executable(${name} ${arg_SOURCES})
   target_link_libraries(${name} PRIVATE ${arg_LIBS} hexapod_warnings)
   install(TARGETS ${name} RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

@@ -24,7 +24,7 @@ RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELW
       -DHEXAPOD_UNIT_TESTS_ONLY=ON \
  && cmake --build build -j"$(nproc)" --target hexapod_gateway hexapod_control hexapod_cmd hexapod_monitor \
       hexapod_state_publisher \
-      test_core test_fuzzy test_hw hexapod_servo_tests \
+      test_core test_fuzzy test_hw test_supervisor hexapod_servo_tests \
  && ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 300 \
  && strip build/src/apps/hexapod_gateway build/src/apps/hexapod_control build/src/apps/hexapod_cmd \
       build/src/apps/hexapod_monitor build/src/apps/hexapod_state_publisher

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "hexapod/dynamixel/imu_tracker.hpp"
 #include "hexapod/protocol/wit.hpp"
 
 namespace {

@@ -9,7 +9,7 @@
 
 #include "hexapod/core/control_core.hpp"
 #include "hexapod/core/paths.hpp"
-#include "hexapod/service/control.hpp"
+#include "hexapod/service/fuzzy_schedule.hpp"
 #include "robot.hpp"
 
 namespace {

@@ -3,7 +3,7 @@ add_library(hexapod_bench_latency INTERFACE)
 target_include_directories(hexapod_bench_latency INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_executable(bench_dds_pingpong bench_dds_pingpong.cpp)
-target_link_libraries(bench_dds_pingpong PRIVATE hexapod_dds hexapod_bench_latency hexapod_warnings)
+target_link_libraries(bench_dds_pingpong PRIVATE hexapod_dds hexapod_core hexapod_bench_latency hexapod_warnings)
 
 # The machine's own stalls, beside the loop benchmark (docs/stalls.md).
 add_executable(hexapod_stall_probe stall_probe.cpp)

@@ -9,6 +9,7 @@
 #include "process.hpp"
 #include "hexapod/dynamixel/backend.hpp"
 #include "hexapod/protocol/packet_parser.hpp"
+#include "hexapod/dynamixel/imu_tracker.hpp"
 #include "hexapod/protocol/wit.hpp"
 
 namespace dx = hexapod::dynamixel;

@@ -23,9 +23,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::IsMember({"none", "linear-small", "linear-large", "fuzzy"}));
   app.add_option("--fuzzy", o.fuzzy_file, "Fuzzy rule base, fuzzylite FLL [default: config/fuzzy_pd.fll]");
   std::string law;
-  app.add_option("--posture-law", law, "integrating | positional: how Eqs. 13-14 give the compensation angle "
+  app.add_option("--posture-law", law, "integrating | positional | incremental: how Eqs. 13-14 give the compensation angle "
                                        "[default: the robot description's compensation.law]")
-      ->check(CLI::IsMember({"integrating", "positional"}));
+      ->check(CLI::IsMember({"integrating", "positional", "incremental"}));
   app.add_flag("--lockstep", o.lockstep, "The gateway runs --lockstep: the IMU's age is taken from the stamps (simulated "
                                          "time) and the joint states fault after --lockstep-timeout of wall time");
   app.add_option("--lockstep-timeout", o.lockstep_timeout, "s of wall time without a joint state before the fault, with --lockstep")

@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "hexapod/core/paths.hpp"
 #include "hexapod/core/units.hpp"
 #include "hexapod/dds/domain.hpp"
 #include "hexapod/dds/signal_watcher.hpp"
@@ -12,8 +13,9 @@
 #include "hexapod/dynamixel/backend.hpp"
 #include "hexapod/hw/loopback.hpp"
 #include "hexapod/service/gateway.hpp"
-#include "hexapod/sim/servo_options.hpp"
+#include "hexapod/service/servo_options.hpp"
 #include "hexapod/sim/sim_backend.hpp"
+#include "hexapod/sim/world_draw.hpp"
 
 namespace {
 
@@ -22,7 +24,10 @@ struct BackendChoice {
   double roll_deg = 0.0, pitch_deg = 0.0;  // loopback
   hexapod::sim::SimOptions sim;
   std::string render;                       // sim: PNG of the robot at the end
+  std::string world = "nominal", world_ranges;  // sim: a randomised world (sim/world_draw.hpp)
+  std::uint64_t world_seed = 0;             // 0: --seed
   hexapod::dynamixel::DynamixelOptions bus;
+  bool insecure = false;                    // dynamixel without --secure, on purpose
 };
 
 void add_backend_options(CLI::App& app, BackendChoice& b) {
@@ -34,6 +39,14 @@ void add_backend_options(CLI::App& app, BackendChoice& b) {
   app.add_option("--foot-friction", b.sim.foot_friction, "sim: friction coefficient of the feet")->capture_default_str()->group("Simulation");
   app.add_option("--seed", b.sim.seed, "sim: seed of the IMU noise")->capture_default_str()->group("Simulation");
   app.add_option("--overturn-deg", b.sim.overturn_tilt_deg, "sim: body tilt from the slope normal that counts as overturned, deg")->capture_default_str()->group("Simulation");
+  app.add_option("--world", b.world, "sim: nominal (the robot description, a flat even incline) or randomised (friction, "
+                 "masses, COM, IMU bias, latency, servo settings, rough ground and a slope error drawn from "
+                 "--world-ranges by --world-seed: the world hexapod_experiment --world randomised runs for that seed)")
+      ->capture_default_str()->group("Simulation")->check(CLI::IsMember({"nominal", "randomised"}));
+  app.add_option("--world-seed", b.world_seed, "sim: which randomised world [default: --seed]")->group("Simulation")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1000000}));
+  app.add_option("--world-ranges", b.world_ranges, "sim: ranges of a randomised world [default: config/world_ranges.yaml]")
+      ->group("Simulation");
   app.add_option("--render", b.render, "sim: write a PNG of the robot when the gateway stops")->group("Simulation");
   app.add_option("--servo-port", b.bus.servo_port, "dynamixel: servo bus device (e.g. /dev/ttyUSB0)")->group("Dynamixel");
   app.add_option("--imu-port", b.bus.imu_port, "dynamixel: JY-901 relay device (e.g. /dev/ttyACM0); empty: no IMU")->group("Dynamixel");
@@ -41,6 +54,10 @@ void add_backend_options(CLI::App& app, BackendChoice& b) {
   app.add_option("--imu-baud", b.bus.imu_baud, "dynamixel: IMU baud rate (115200 or 9600)")->capture_default_str()->group("Dynamixel");
   app.add_option("--reply-timeout-us", b.bus.reply_timeout_us, "dynamixel: per-transaction reply timeout, us")->capture_default_str()->group("Dynamixel");
   app.add_flag("--allow-partial", b.bus.allow_partial, "dynamixel: run with servos missing at start-up (bench work)")->group("Dynamixel");
+  app.add_flag("--insecure", b.insecure, "dynamixel: run the real robot without --secure. Anyone on the DDS domain can then "
+                                         "walk it, drive its joints or cut its torque; the gateway says so at start and on "
+                                         "/diagnostics for as long as it runs. Without this flag, --backend dynamixel "
+                                         "needs --secure DIR (docs/security.md)")->group("Dynamixel");
 }
 
 }  // namespace
@@ -58,7 +75,7 @@ int main(int argc, char** argv) {
   RealtimeOptions rt;
   add_realtime_options(app, rt);
   ServoControlFlags servo_flags;
-  add_servo_control_options(app, servo_flags, b.sim);
+  add_servo_control_options(app, servo_flags, b.sim.bus_latency);
   app.add_flag("--lockstep", o.lockstep, "Advance the backend one period per joint command (sim: deterministic, faster than real time)");
   app.add_option("--safe-timeout", o.safe_timeout, "Seconds without joint commands before the safe state")->capture_default_str()->check(CLI::Range(0.05, 60.0));
   app.add_option("--safe-state", o.safe_state, "stand: standing pose, torque on; relax: standing pose, then torque off")->capture_default_str()->check(CLI::IsMember({"stand", "relax"}));
@@ -74,6 +91,13 @@ int main(int argc, char** argv) {
     finish_common_options(o.common);
     if (b.backend == "dynamixel" && b.bus.servo_port.empty()) throw CLI::ValidationError("--servo-port", "required with --backend dynamixel");
     if (o.lockstep && b.backend == "dynamixel") throw CLI::ValidationError("--lockstep", "a real robot cannot run in lockstep");
+    // Closed by default on hardware (docs/security.md): an unsecured robot is a choice, never a default.
+    if (b.backend == "dynamixel" && o.common.secure_dir.empty() && !b.insecure)
+      throw CLI::ValidationError("--secure", "--backend dynamixel needs --secure DIR (scripts/make-certs.sh, docs/security.md), "
+                                             "or --insecure to run the real robot unprotected: anyone on DDS domain " +
+                                             std::to_string(hexapod::dds::domain_id_from_env()) + " could move it");
+    if (b.insecure && b.backend != "dynamixel") throw CLI::ValidationError("--insecure", "only with --backend dynamixel");
+    if (b.insecure && !o.common.secure_dir.empty()) throw CLI::ValidationError("--insecure", "and --secure contradict each other");
     o.at_start = !at_start.empty() ? at_start : b.backend == "dynamixel" ? "relax" : "hold";
     check_realtime_options(rt);
   } catch (const CLI::Error& e) {
@@ -84,10 +108,10 @@ int main(int argc, char** argv) {
     const hexapod::RobotModel model = hexapod::load_robot_model(o.common.robot_file);
     b.sim.servo_control = b.bus.servo_control = servo_control(o.common.robot_file, servo_flags);
     if (b.backend == "dynamixel" && o.common.secure_dir.empty()) {  // docs/security.md
-      o.insecure_warning = "no --secure: anyone on DDS domain " + std::to_string(hexapod::dds::domain_id_from_env()) +
+      o.insecure_warning = "--insecure: anyone on DDS domain " + std::to_string(hexapod::dds::domain_id_from_env()) +
                            " can move this robot";
-      spdlog::warn("hexapod_gateway: real hardware without --secure: anyone on DDS domain {} can publish joint "
-                   "commands and move this robot; run every service with --secure DIR (docs/security.md)",
+      spdlog::warn("hexapod_gateway: real hardware without --secure (--insecure): anyone on DDS domain {} can publish "
+                   "joint commands and move this robot; run every service with --secure DIR (docs/security.md)",
                    hexapod::dds::domain_id_from_env());
     }
     std::unique_ptr<hexapod::hw::HardwareInterface> hw;
@@ -97,6 +121,13 @@ int main(int argc, char** argv) {
     } else if (b.backend == "sim") {
       b.sim.control_period = 1e-3 * o.common.period_ms;
       b.sim.mode = o.lockstep ? hexapod::sim::StepMode::kLockstep : hexapod::sim::StepMode::kRealtime;
+      if (b.world == "randomised") {
+        const auto ranges = hexapod::sim::load_world_ranges(
+            b.world_ranges.empty() ? hexapod::data_path("config/world_ranges.yaml") : b.world_ranges);
+        const auto w = hexapod::sim::draw_world(ranges, b.world_seed != 0 ? b.world_seed : b.sim.seed);
+        hexapod::sim::apply_world(w, b.sim);
+        spdlog::info("gateway: randomised world {}: {}", w.seed, hexapod::sim::world_csv_row(w));
+      }
       auto s = hexapod::sim::make_sim_backend(model, b.sim);
       sim = s.get();
       o.truth = [sim](hexapod_msgs::msg::SimTruth& t) {

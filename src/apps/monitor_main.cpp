@@ -10,6 +10,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "hexapod/core/gait.hpp"
 #include "hexapod/dds/context.hpp"
 #include "hexapod/dds/ros_time.hpp"
 #include "hexapod/dds/waiter.hpp"
@@ -192,7 +193,7 @@ int main(int argc, char** argv) {
       }
       for (const auto& s : stab_s) {
         if (rec != nullptr) record(rec, s.data, dds::sequence_number(s.info));
-        if ((s.data.phase() >= 2 && s.data.phase() <= 4) || (s.data.phase() >= 6 && s.data.phase() <= 8)) st.min_margin = std::min(st.min_margin, s.data.stability_margin());
+        if (hexapod::is_walking(s.data.phase())) st.min_margin = std::min(st.min_margin, s.data.stability_margin());
       }
       if (!stab_s.empty()) {
         st.last_stability = stab_s.back().data;

@@ -1,5 +1,6 @@
 #include "hexapod/core/kinematics.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hexapod {
@@ -92,6 +93,15 @@ IkStatus standing_pose(const RobotModel& model, JointVector& q) {
     for (std::size_t j = 0; j < kJointsPerLeg; ++j) q[i * kJointsPerLeg + j] = a[j];
   }
   return IkStatus::kOk;
+}
+
+bool roll_pitch_deg(double w, double x, double y, double z, double& roll, double& pitch) {
+  const Eigen::Quaterniond q(w, x, y, z);
+  if (!q.coeffs().allFinite() || q.norm() < 0.5) return false;
+  const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
+  roll = std::atan2(R(2, 1), R(2, 2)) * 180.0 / M_PI;
+  pitch = -std::asin(std::clamp(R(2, 0), -1.0, 1.0)) * 180.0 / M_PI;
+  return true;
 }
 
 }  // namespace hexapod

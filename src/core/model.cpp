@@ -199,7 +199,8 @@ RobotModel parse_robot_model(const std::string& yaml_text, const std::string& so
   const std::string law = cn["law"] ? r.text(cn, "law", "compensation") : std::string("integrating");
   if (law == "integrating") m.compensation.law = PostureLaw::kIntegrating;
   else if (law == "positional") m.compensation.law = PostureLaw::kPositional;
-  else r.fail("compensation.law", "unknown law '" + law + "' (integrating or positional)");
+  else if (law == "incremental") m.compensation.law = PostureLaw::kIncremental;
+  else r.fail("compensation.law", "unknown law '" + law + "' (integrating, positional or incremental)");
   m.compensation.shift_per_rad = r.number(cn, "shift_per_rad", "compensation");
   m.compensation.max_angle = r.number(cn, "max_deg", "compensation") * kDeg;
 

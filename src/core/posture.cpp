@@ -19,10 +19,17 @@ const char* to_string(ControllerMode m) {
   return "unknown";
 }
 
-const char* to_string(PostureLaw law) { return law == PostureLaw::kPositional ? "positional" : "integrating"; }
+const char* to_string(PostureLaw law) {
+  switch (law) {
+    case PostureLaw::kIntegrating: return "integrating";
+    case PostureLaw::kPositional: return "positional";
+    case PostureLaw::kIncremental: return "incremental";
+  }
+  return "unknown";
+}
 
 bool parse_posture_law(const char* text, PostureLaw& out) {
-  for (PostureLaw l : {PostureLaw::kIntegrating, PostureLaw::kPositional}) {
+  for (PostureLaw l : {PostureLaw::kIntegrating, PostureLaw::kPositional, PostureLaw::kIncremental}) {
     if (std::strcmp(text, to_string(l)) == 0) {
       out = l;
       return true;
@@ -82,8 +89,12 @@ void PostureController::update(const Eigen::Vector2d& e, double dt, bool active)
   delta_theta_.y() = gains_.K_p_y * e_mm.y() + gains_.K_d_y * de_mm.y();
   if (!delta_theta_.allFinite()) delta_theta_.setZero();
   const double lim = options_.max_compensation;
-  const Eigen::Vector2d next = options_.law == PostureLaw::kPositional ? Eigen::Vector2d(delta_theta_ * kDegToRad)
-                                                                       : Eigen::Vector2d(theta_c_ + delta_theta_ * kDegToRad * dt);
+  Eigen::Vector2d next = theta_c_;
+  switch (options_.law) {
+    case PostureLaw::kPositional: next = delta_theta_ * kDegToRad; break;
+    case PostureLaw::kIncremental: next = theta_c_ + delta_theta_ * kDegToRad; break;  // per tick, whatever dt
+    case PostureLaw::kIntegrating: next = theta_c_ + delta_theta_ * kDegToRad * dt; break;
+  }
   theta_c_ = next.cwiseMax(-lim).cwiseMin(lim);
 }
 

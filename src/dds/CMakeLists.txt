@@ -7,5 +7,5 @@ find_package(OpenSSL REQUIRED)  # DDS-Security file checks (security.cpp)
 hexapod_library(hexapod_dds AREA dds
   SOURCES checked_type.cpp context.cpp domain.cpp event_log.cpp fastdds_log.cpp listeners.cpp names.cpp qos_file.cpp rate_limited_log.cpp security.cpp
           shm_clean.cpp signal_watcher.cpp waiter.cpp
-  PUBLIC hexapod_msgs hexapod_core fastrtps spdlog::spdlog
+  PUBLIC hexapod_msgs fastrtps spdlog::spdlog
   PRIVATE tinyxml2::tinyxml2 OpenSSL::Crypto)

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <random>
 
-#include "hexapod/core/control_core.hpp"
 #include "hexapod/core/units.hpp"
-#include "hexapod/hw/safety.hpp"
 #include "hexapod/sim/sim_backend.hpp"
+#include "hexapod/supervisor/control_supervisor.hpp"
+#include "hexapod/supervisor/gateway_core.hpp"
 
 namespace hexapod::experiment {
 namespace {
@@ -98,12 +98,18 @@ InprocResult run_inproc(const RobotModel& model, const GainSchedule* fuzzy, cons
       res.error = "simulator did not start" + (d.empty() ? std::string() : ": " + d.front().message);
       return res;
     }
-    ControlCore core(model, spec.controller, fuzzy, spec.posture);
-    core.set_guard_always(spec.guard_only);
-    hw::SafetyFilter safety(model);
+    // The robot's own policy on both sides, in the gateway's lockstep order: the gateway's cycle
+    // (watchdog, safety filter, fault latch) with hexapod_gateway's defaults for the sim backend,
+    // and the control's supervisor (leases, sensor watchdog, fault priority) around the core.
+    supervisor::GatewayPolicy gp;
+    gp.period = spec.period_s;
+    gp.hold_at_start = true;   // at_start "hold": the default off real hardware
+    gp.follow_gait = false;
+    supervisor::GatewayCore gateway(model, sim, gp);
+    supervisor::ControlSupervisor control(model, spec.controller, fuzzy, spec.posture, {spec.period_s, true, 2.0});
+    control.set_guard_always(spec.guard_only);
     hw::RobotState state;
-    sim.read(0.0, state);
-    safety.reset(state.position);
+    gateway.start(state);
     // The robot stands for a seeded time before WALK: the gait's phase against the IMU noise
     // and the settling of the stance differ from seed to seed, as discovery makes them differ
     // between DDS runs.
@@ -111,47 +117,57 @@ InprocResult run_inproc(const RobotModel& model, const GainSchedule* fuzzy, cons
     const double delay = spec.max_start_delay_s > 0.0
                              ? std::uniform_real_distribution<double>(0.0, spec.max_start_delay_s)(rng) : 0.0;
     const long walk_at = std::lround(delay / spec.period_s);
-    core.command(GaitCommandType::kStand, {});
+    auto request = [&](GaitCommandType type, const GaitParams& params) {
+      supervisor::GaitRequest r;
+      r.type = type;
+      r.params = params;
+      r.controller = spec.controller;
+      r.lease = supervisor::kMaxWalkLease;  // the run's own end stops it
+      Refusal kind = Refusal::kNone;
+      return control.command(static_cast<std::uint32_t>(type) + 1, r, "", kind);
+    };
+    request(GaitCommandType::kStand, {});
     const GaitParams walk = walk_of(model, spec.gait, spec.by_velocity, spec.twist);
     const long periods = std::lround(spec.duration_s / spec.period_s);
+    const auto period_ns = static_cast<std::int64_t>(std::llround(spec.period_s * 1e9));
     double overturn_at = -1.0;
     JointVector goal{};
     Stability s;
     sim::SimTelemetry tel;
-    hw::JointTargets targets;
     res.rows.reserve(static_cast<std::size_t>(periods) + 1);
     for (long k = 0; k <= periods && !cancel.load(std::memory_order_relaxed); ++k) {
+      const double t = spec.period_s * static_cast<double>(k);  // the robot's clock: both services' "now"
       if (k == walk_at) {
-        const CommandResult r = core.command(GaitCommandType::kWalk, walk);
-        if (!r.accepted) {
-          res.error = std::string("WALK refused: ") + r.why();
+        const std::string why = request(GaitCommandType::kWalk, walk);
+        if (!why.empty()) {
+          res.error = "WALK refused: " + why;
           return res;
         }
       }
-      core.tick(state.position, state.imu.gamma, state.imu.beta, spec.period_s, goal, s, state.imu.valid);
+      if (state.imu.valid) control.imu(t, t, state.imu.gamma, state.imu.beta);
+      control.joint_state(t, k * period_ns, state.position, goal, s);
       sim.telemetry(tel);
       if (spec.footprints) {
         const auto& q = tel.body_orientation;  // w x y z; yaw of the body's heading Y0 in the world
         const double yaw = std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
         res.feet.push_back({tel.sim_time, tel.body_position[0], tel.body_position[1], yaw, tel.foot_position, tel.foot_contact});
       }
-      res.rows.push_back(make_row(s, state, tel, core.gait().cycles(), spec.period_s, k));
+      res.rows.push_back(make_row(s, state, tel, control.core().gait().cycles(), spec.period_s, k));
       if (tel.overturned && overturn_at < 0.0) overturn_at = tel.sim_time;
       if (overturn_at >= 0.0 && tel.sim_time >= overturn_at + spec.after_overturn_s) break;
-      targets.position = goal;
-      targets.torque_enable = true;
-      safety.apply(targets, spec.period_s);
-      sim.write(targets);
-      sim.read(0.0, state);  // lockstep: one period of physics per write
+      // The task decided: done, or failed on a hold (the gait stays held until a new command).
+      if (spec.task_m > 0.0 && k > walk_at && (tel.distance_m >= spec.task_m || s.phase == GaitPhase::kHold)) break;
+      gateway.command(goal, t);
+      gateway.cycle(t + spec.period_s, t + spec.period_s, state);  // lockstep: one period of physics per write
     }
     if (cancel.load()) {
       res.error = "cancelled";
       return res;
     }
-    res.summary = summarize(res.rows, spec.slope_deg, spec.controller_label, core.gait().cycles(),
-                            tel.overturned ? sim::to_string(tel.cause) : "");
+    res.summary = summarize(res.rows, spec.slope_deg, spec.controller_label, control.core().gait().cycles(),
+                            tel.overturned ? sim::to_string(tel.cause) : "", spec.task_m);
     res.summary.direction_deg = spec.direction_deg;
-    res.summary.posture_law = to_string(core.posture().law());
+    res.summary.posture_law = to_string(control.core().posture().law());
     res.summary.seed = spec.seed;
     res.ok = true;
   } catch (const std::exception& e) {

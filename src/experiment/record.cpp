@@ -5,11 +5,13 @@
 #include <cstdio>
 #include <ostream>
 
+#include "hexapod/core/gait.hpp"
+
 namespace hexapod::experiment {
 namespace {
 
-// GaitState PHASE_STEP_2..PHASE_STEP_4, PHASE_STEP_IN..PHASE_STEP_OUT (idl/hexapod_msgs/msg/GaitState.idl).
-constexpr std::uint8_t kPhaseStep2 = 2, kPhaseStep4 = 4, kPhaseHold = 5, kPhaseStepIn = 6, kPhaseStepOut = 8;
+constexpr auto kPhaseStep2 = static_cast<std::uint8_t>(GaitPhase::kStep2);
+constexpr auto kPhaseHold = static_cast<std::uint8_t>(GaitPhase::kHold);
 constexpr std::uint8_t kSupportAll = 0;  // StabilityState SUPPORT_ALL: step 2 still waiting
 
 std::string num(double v, const char* fmt = "%.6f") {
@@ -21,9 +23,7 @@ std::string num(double v, const char* fmt = "%.6f") {
 
 }  // namespace
 
-bool is_walking_phase(std::uint8_t phase) {
-  return (phase >= kPhaseStep2 && phase <= kPhaseStep4) || (phase >= kPhaseStepIn && phase <= kPhaseStepOut);
-}
+bool is_walking_phase(std::uint8_t phase) { return is_walking(phase); }
 
 void assign_times(std::vector<Row>& rows) {
   const auto first = std::find_if(rows.begin(), rows.end(), [](const Row& r) { return r.has_truth; });
@@ -37,8 +37,9 @@ void assign_times(std::vector<Row>& rows) {
 }
 
 RunSummary summarize(const std::vector<Row>& rows, double slope_deg, const std::string& controller,
-                     std::uint32_t final_cycles, const std::string& overturn_cause) {
+                     std::uint32_t final_cycles, const std::string& overturn_cause, double task_m) {
   RunSummary s;
+  s.task_m = task_m;
   s.slope_deg = slope_deg;
   s.controller = controller;
   s.cycles = final_cycles;
@@ -73,6 +74,12 @@ RunSummary summarize(const std::vector<Row>& rows, double slope_deg, const std::
       }
       if (std::isfinite(r.tilt_deg)) s.max_tilt_deg = std::isfinite(s.max_tilt_deg) ? std::max(s.max_tilt_deg, r.tilt_deg) : r.tilt_deg;
       if (std::isfinite(r.distance_m)) s.distance_m = r.distance_m;
+      if (walking && !fallen) {
+        int down = 0;
+        for (bool c : r.contact) down += c ? 1 : 0;
+        if (down < 3 || !(r.true_margin_m >= 0.0)) s.outside_s += dt;
+        if (task_m > 0.0 && !std::isfinite(s.task_time_s) && r.distance_m >= task_m) s.task_time_s = r.time_s - t_walk0;
+      }
     }
     s.cycles = std::max(s.cycles, r.cycle);
     if (fallen || !r.has_stability || !is_walking_phase(r.phase) || r.cycle < 1) continue;
@@ -104,6 +111,7 @@ RunSummary summarize(const std::vector<Row>& rows, double slope_deg, const std::
     s.walk_time_s = t_end - t_walk0;
     if (std::isfinite(s.distance_m)) s.distance_per_min_m = 60.0 * s.distance_m / s.walk_time_s;
   }
+  if (std::isfinite(s.distance_m) && s.distance_m >= 0.01) s.outside_s_per_m = s.outside_s / s.distance_m;
   return s;
 }
 
@@ -130,7 +138,7 @@ void write_run_csv(std::ostream& out, const std::vector<Row>& rows, const RobotM
 const char* const kSummaryColumns =
     "slope_deg,direction_deg,controller,posture_law,seed,overturned,held,min_margin_m,mean_margin_m,"
     "true_min_margin_m,true_unstable_fraction,max_tilt_deg,max_imu_x_deg,distance_m,distance_per_min_m,"
-    "step2_wait_s,walk_time_s,cycles,true_min_margin_all_m";
+    "step2_wait_s,walk_time_s,cycles,true_min_margin_all_m,outside_s,outside_s_per_m,task_m,task_time_s";
 
 void write_summary_header(std::ostream& out) { out << kSummaryColumns << '\n'; }
 
@@ -140,7 +148,8 @@ void write_summary_line(std::ostream& out, const RunSummary& s) {
       << num(s.mean_margin_m) << ',' << num(s.true_min_margin_m) << ',' << num(s.true_unstable_fraction, "%.4f") << ','
       << num(s.max_tilt_deg, "%.3f") << ',' << num(s.max_imu_x_deg, "%.3f") << ',' << num(s.distance_m, "%.4f") << ','
       << num(s.distance_per_min_m, "%.4f") << ',' << num(s.step2_wait_s, "%.3f") << ',' << num(s.walk_time_s, "%.3f") << ','
-      << s.cycles << ',' << num(s.true_min_margin_all_m) << '\n';
+      << s.cycles << ',' << num(s.true_min_margin_all_m) << ',' << num(s.outside_s, "%.3f") << ','
+      << num(s.outside_s_per_m, "%.3f") << ',' << num(s.task_m, "%g") << ',' << num(s.task_time_s, "%.3f") << '\n';
 }
 
 }  // namespace hexapod::experiment

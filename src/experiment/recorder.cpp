@@ -6,7 +6,7 @@
 
 #include "hexapod/core/units.hpp"
 #include "hexapod/dds/ros_time.hpp"
-#include "hexapod/service/monitor.hpp"
+#include "hexapod/core/kinematics.hpp"
 
 namespace hexapod::experiment {
 namespace {
@@ -89,7 +89,8 @@ void Recorder::on_imu() {
   for (const auto& s : samples) {
     Row& r = row(stamp_ns(s.data.header()));
     double x = kNaN, y = kNaN;
-    service::imu_roll_pitch_deg(s.data, x, y);
+    const auto& o = s.data.orientation();
+    roll_pitch_deg(o.w(), o.x(), o.y(), o.z(), x, y);
     r.has_imu = std::isfinite(x);
     r.imu_x_deg = x;
     r.imu_y_deg = y;

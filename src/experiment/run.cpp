@@ -1,5 +1,6 @@
 #include "hexapod/experiment/run.hpp"
 
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <optional>
 #include <thread>
 
+#include "hexapod/core/gait.hpp"
 #include "hexapod/proc/child_process.hpp"
 #include "hexapod/core/posture.hpp"
 #include "recorder.hpp"
@@ -22,7 +24,7 @@ using std::chrono::milliseconds;
 
 // GaitCommand_Constants (idl/hexapod_msgs/msg/GaitCommand.idl).
 constexpr std::uint8_t kStand = 0, kWalk = 1;
-constexpr std::uint8_t kPhaseHold = 5;  // GaitState PHASE_HOLD
+constexpr auto kPhaseHold = static_cast<std::uint8_t>(GaitPhase::kHold);  // GaitState PHASE_HOLD
 
 std::string fmt(double v) {
   char buf[32];
@@ -118,6 +120,8 @@ RunResult run_one(const RunSpec& spec, const RunConfig& c, const RobotModel& mod
                                              std::to_string(c.seed), "--duration", fmt(c.duration_s),
                                              "--wait-subscribers", c.mcap ? "3" : "2"});  // control, this recorder (, hexapod_record)
     if (!res.png_path.empty()) gateway_args.insert(gateway_args.end(), {"--render", res.png_path});
+    if (c.randomised) gateway_args.insert(gateway_args.end(), {"--world", "randomised"});
+    if (c.randomised && !c.world_ranges.empty()) gateway_args.insert(gateway_args.end(), {"--world-ranges", c.world_ranges});
     gateway_args.insert(gateway_args.end(), c.gateway_args.begin(), c.gateway_args.end());
     proc::ChildProcess gateway(gateway_args, env, stem + ".gateway.log");
 
@@ -183,7 +187,7 @@ RunResult run_one(const RunSpec& spec, const RunConfig& c, const RobotModel& mod
     std::ofstream csv(res.csv_path);
     write_run_csv(csv, rows, model);
     if (!csv) return finish(RunStatus::kFailed, "cannot write " + res.csv_path);
-    res.summary = summarize(rows, spec.slope_deg, spec.controller, rec.cycles(), rec.overturn_cause());
+    res.summary = summarize(rows, spec.slope_deg, spec.controller, rec.cycles(), rec.overturn_cause(), c.task_m);
     res.summary.direction_deg = c.slope_direction_deg;
     res.summary.seed = c.seed;
     res.summary.posture_law = c.posture_law.empty() ? to_string(model.compensation.law) : c.posture_law;

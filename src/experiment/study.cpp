@@ -48,6 +48,7 @@ InprocSpec make_spec(const StudyConfig& c, const ControllerSpec& k, double slope
   s.posture = k.posture;
   s.seed = seed;
   s.duration_s = c.duration_s;
+  s.task_m = c.task_m;
   s.period_s = c.period_s;
   s.bus_latency_s = c.bus_latency_s;
   s.servo_control = c.servo_control;
@@ -68,7 +69,7 @@ RunRecord record(const InprocSpec& spec, const InprocResult& r, const StudyConfi
   rec.summary = r.summary;
   rec.error = r.ok ? "" : r.error;
   const double advance = advance_of(walk_of(model, spec.gait, spec.by_velocity, spec.twist));
-  rec.climbed = r.ok && climbed(r.summary, c.min_cycles, c.min_progress, advance);
+  rec.climbed = r.ok && (c.task_m > 0.0 ? task_done(r.summary) : climbed(r.summary, c.min_cycles, c.min_progress, advance));
   rec.wall_s = r.wall_s;
   return rec;
 }
@@ -99,6 +100,8 @@ std::string parse_controller_spec(const std::string& text, const PostureOptions&
     return "unknown controller '" + text + "' (none, guard, linear-small, linear-large, fuzzy, linear:KPX/KPY/KDX/KDY)";
   return {};
 }
+
+bool task_done(const RunSummary& s) { return !s.overturned && !s.held && std::isfinite(s.task_time_s); }
 
 bool climbed(const RunSummary& s, std::uint32_t min_cycles, double min_progress, double advance) {
   return !s.overturned && !s.held && s.cycles >= min_cycles && std::isfinite(s.distance_m) &&

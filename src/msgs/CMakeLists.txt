@@ -12,7 +12,7 @@ hexapod_idl_generate(hexapod_msgs_sources
 # Generated code: no hexapod_warnings, and SYSTEM includes so users' warnings skip its headers.
 add_library(hexapod_msgs STATIC ${hexapod_msgs_sources})
 add_library(hexapod::msgs ALIAS hexapod_msgs)
-set_target_properties(hexapod_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME msgs)
+set_target_properties(hexapod_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME msgs HEXAPOD_AREA msgs)
 target_include_directories(hexapod_msgs SYSTEM PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/gen>" "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hexapod_msgs_gen>")
 target_link_libraries(hexapod_msgs PUBLIC fastrtps fastcdr)

@@ -2,4 +2,4 @@
 # JY-901's WIT frames. Also compiled into the libFuzzer targets of fuzz/.
 hexapod_library(hexapod_protocol AREA protocol
   SOURCES dynamixel.cpp packet_parser.cpp wit.cpp
-  PUBLIC hexapod_hw)
+  PUBLIC hexapod_core)

@@ -13,7 +13,7 @@
 #include "hexapod/dds/rate_limited_log.hpp"
 #include "hexapod/dds/ros_time.hpp"
 #include "hexapod/dds/waiter.hpp"
-#include "hexapod/service/control_policy.hpp"
+#include "hexapod/supervisor/control_supervisor.hpp"
 #include "hexapod/service/convert.hpp"
 #include "hexapod/service/rate_loop.hpp"
 #include "hexapod/service/rejections.hpp"
@@ -24,12 +24,18 @@ namespace {
 using Clock = std::chrono::steady_clock;
 namespace profiles = dds::profiles;
 namespace topics = dds::topics;
+using supervisor::ControlSupervisor;
+using supervisor::SensorFault;
+
+supervisor::SupervisorOptions supervisor_options(const ControlOptions& o) {
+  return {std::chrono::duration<double>(o.common.period()).count(), o.lockstep, o.lockstep_timeout};
+}
 
 }  // namespace
 
 struct ControlService::Impl {
   Impl(ControlOptions opt, const RobotModel& m, const GainSchedule* fuzzy)
-      : o(std::move(opt)), model(m), core(model, o.controller, fuzzy, o.posture), dds(context_options(o.common)),
+      : o(std::move(opt)), model(m), sup(model, o.controller, fuzzy, o.posture, supervisor_options(o)), dds(context_options(o.common)),
         js_reader(dds.create_reader<sensor_msgs::msg::JointState>(topics::kJointStates, profiles::kSensorStream.reader,
                                                                   {{}, {}, [this] { on_joint_state(); }, {}})),
         imu_reader(dds.create_reader<sensor_msgs::msg::Imu>(topics::kImu, profiles::kSensorStream.reader,
@@ -40,8 +46,7 @@ struct ControlService::Impl {
         cmd_writer(dds.create_writer<hexapod_msgs::msg::JointCommand>(topics::kJointCommands, profiles::kCommandStream.writer)),
         stability_writer(dds.create_writer<hexapod_msgs::msg::StabilityState>(topics::kStability, profiles::kStability.writer)),
         gait_writer(dds.create_writer<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.writer)),
-        diag_writer(dds.create_writer<diagnostic_msgs::msg::DiagnosticArray>(topics::kDiagnostics, profiles::kDiagnostics.writer)),
-        sensors(std::chrono::duration<double>(o.common.period()).count(), o.lockstep, o.lockstep_timeout) {
+        diag_writer(dds.create_writer<diagnostic_msgs::msg::DiagnosticArray>(topics::kDiagnostics, profiles::kDiagnostics.writer)) {
     // Gait commands do not wake the loop: run() takes them once per period, so a command storm
     // costs a bounded batch per period (the reader holds at most 256) and no wake-ups; the waiter
     // only paces run() and wakes it on stop().
@@ -66,9 +71,7 @@ struct ControlService::Impl {
   int run();
   void handle_gait_commands(double now);
   void handle_cmd_vel();
-  std::string apply(const GaitRequest& req, Refusal& kind);
   void handle_joint_state(double now);
-  void watch_sensors(double now);
   void watch_gateway();
   void publish_gait_state();
   void publish_diagnostics();
@@ -77,7 +80,7 @@ struct ControlService::Impl {
   bool ticking = false;  // guarded by mutex
   ControlOptions o;
   const RobotModel& model;
-  ControlCore core;
+  ControlSupervisor sup;  // the policy: everything below is DDS wiring and counters
   dds::Context dds;
   dds::Reader<sensor_msgs::msg::JointState> js_reader;
   dds::Reader<sensor_msgs::msg::Imu> imu_reader;
@@ -104,29 +107,18 @@ struct ControlService::Impl {
 
   double period = 0.02;
   Clock::time_point t0 = Clock::now();
-  SensorWatch sensors;
   double last_gait_state = -1.0;
-  double last_verdict = -1.0;   // when a verdict was last published
-  bool verdict_pending = false;  // a verdict not yet published (a burst: at most one per period)
-  std::int64_t last_stamp_ns = -1;
   std::int64_t imu_sample_ns = -1;  // stamp of the newest IMU sample, valid or not
   bool js_pending = false;          // a joint state taken, not yet answered (lockstep: its IMU sample to come)
   std::uint64_t js_seq = 0;         // its DDS sequence number, which the command answers
   double gamma = 0.0, beta = 0.0;
-  SensorFault sensor_fault = SensorFault::kNone;  // while data is missing
   std::vector<dds::Sample<diagnostic_msgs::msg::DiagnosticArray>> diags;
   const std::string gateway_status = diagnostic_node(o.common.ros_namespace, "gateway");  // this robot's only
   const std::string diag_node = diagnostic_node(o.common.ros_namespace, "control");
   diagnostic_msgs::msg::DiagnosticArray diag_out;
   std::vector<hw::DiagStatus> diag_items;
   RejectionReport rejection_report;
-  bool hw_fault = false;         // the gateway reports a hardware fault (ERROR)
-  std::string hw_fault_reason;   // the gait holds a pointer to it: only reassigned with core.sensor_fault()
-  GaitPhase last_phase = GaitPhase::kRelaxed;
-  std::uint32_t last_command_id = 0;
-  bool last_accepted = false;
-  std::string last_reason;
-  std::uint64_t ticks = 0, invalid_states = 0, seq = 0, repeated_states = 0;
+  std::uint64_t invalid_states = 0, seq = 0;
   std::uint64_t tick_overruns = 0;  // ticks whose work took longer than the period
   Clock::time_point last_tick_start{};
   std::uint64_t js_missed_in_run = 0, imu_missed_in_run = 0, cmd_offered_missed_in_run = 0;
@@ -134,108 +126,58 @@ struct ControlService::Impl {
   std::uint64_t window_js = 0, window_imu = 0, window_cmd_offered = 0, window_ticks = 0;
   std::uint64_t stability_published = 0;
   std::uint64_t commands_received = 0, commands_accepted = 0;
-  // WALK lease (GaitCommand.lease_duration) on the robot's clock: the sum of the joint states'
-  // stamp steps, so a lockstep simulation counts simulated seconds.
-  double robot_time = 0.0;
-  double lease_end = -1.0;  // robot_time at which the walk stops; < 0: no walk lease running
-  std::uint64_t leases_expired = 0;
   std::map<std::string, std::uint64_t> rejected_by_kind;  // by Refusal: a bounded set whatever the commands carry
   dds::RateLimitedLog invalid_log, rejected_log;
 };
 
 void ControlService::Impl::publish_gait_state() {
-  verdict_pending = false;
+  const supervisor::GaitReport r = sup.report();
   gait.header().stamp(dds::ros_now());
-  gait.phase(static_cast<std::uint8_t>(core.gait().phase()));
-  gait.cycle_count(core.gait().cycles());
-  gait.gait(static_cast<std::uint8_t>(core.gait().kind()));
-  gait.controller(static_cast<std::uint8_t>(core.posture().mode()));
-  gait.last_command_id(last_command_id);
-  gait.last_command_accepted(last_accepted);
-  gait.reason(last_reason);
-  const char* fault = hw_fault ? hw_fault_reason.c_str() : sensor_fault != SensorFault::kNone ? to_string(sensor_fault) : core.gait().fault_reason();
-  gait.fault(fault != nullptr);
-  gait.fault_reason(fault != nullptr ? fault : "");
+  gait.phase(static_cast<std::uint8_t>(r.phase));
+  gait.cycle_count(r.cycles);
+  gait.gait(static_cast<std::uint8_t>(r.gait));
+  gait.controller(static_cast<std::uint8_t>(r.controller));
+  gait.last_command_id(r.last_command_id);
+  gait.last_command_accepted(r.last_accepted);
+  gait.reason(r.reason);
+  gait.fault(r.fault != nullptr);
+  gait.fault_reason(r.fault != nullptr ? r.fault : "");
   gait_writer.write(gait);
-  last_phase = core.gait().phase();
 }
 
-// Verdicts go out at once, but at most one GaitState per loop period carrying the latest: a storm
-// of commands costs the loop one publication per period, not one per command (all are counted).
+// Verdicts at most one GaitState per loop period (ControlSupervisor::verdict_due); every command
+// is counted.
 void ControlService::Impl::handle_gait_commands(double now) {
   gait_commands.clear();
-  if (gait_reader.take_all(gait_commands) == 0) {
-    if (verdict_pending && now - last_verdict >= period) {
-      last_verdict = now;
-      publish_gait_state();
-    }
-    return;
-  }
+  gait_reader.take_all(gait_commands);
   for (const auto& c : gait_commands) {
     GaitRequest req;
     Refusal kind = Refusal::kNone;
-    std::string why = decode_gait_command(c.data, req, &kind);
-    if (why.empty()) why = apply(req, kind);
-    last_command_id = c.data.command_id();
-    last_accepted = why.empty();
-    last_reason = why;
+    const std::string decode_error = decode_gait_command(c.data, req, &kind);
+    const std::string why = sup.command(c.data.command_id(), req, decode_error, kind);
     ++commands_received;
-    if (last_accepted) {
+    if (why.empty()) {
       ++commands_accepted;
-      spdlog::info("control: command {} ({}) accepted", last_command_id, to_string(req.type));
+      spdlog::info("control: command {} ({}) accepted", c.data.command_id(), to_string(req.type));
     } else {
       ++rejected_by_kind[to_string(kind)];
-      rejected_log.warn("control: command " + std::to_string(last_command_id) + " rejected: " + why);  // a storm must not flood the log
+      rejected_log.warn("control: command " + std::to_string(c.data.command_id()) + " rejected: " + why);  // a storm must not flood the log
     }
   }
-  verdict_pending = true;
-  if (now - last_verdict >= period) {
-    last_verdict = now;
-    publish_gait_state();
-  }
+  if (sup.verdict_due(now)) publish_gait_state();
 }
 
-// Admission by the faults, then the gait's own checks; on acceptance a WALK starts or renews its
-// lease and anything else ends it. Returns the refusal's text, empty when accepted.
-std::string ControlService::Impl::apply(const GaitRequest& req, Refusal& kind) {
-  std::string why;
-  kind = admission(req.type, hw_fault, sensor_fault);
-  if (kind == Refusal::kHardwareFault) return "hardware fault: " + hw_fault_reason;
-  if (kind == Refusal::kSensorMissing) return std::string("sensor data missing: ") + to_string(sensor_fault);
-  const ControllerMode previous = core.posture().mode();
-  core.set_controller(req.controller);
-  const CommandResult r = core.command(req.type, req.params);
-  if (!r.accepted) {
-    core.set_controller(previous);
-    kind = r.refusal;
-    return r.why();
-  }
-  lease_end = req.type == GaitCommandType::kWalk ? robot_time + req.lease : -1.0;
-  return {};
-}
-
-// cmd_vel (geometry_msgs/Twist, as teleop_twist_keyboard, a joystick node or Nav2 send it): each
-// Twist walks at its velocity on a lease of kCmdVelTimeout, so a sender that falls silent stops
-// the robot at the next safe phase; a zero Twist stops it. Step height and period are the robot
-// description's, the controller and the gait the ones of the last walk. Refusals are counted and logged, not answered.
+// cmd_vel (geometry_msgs/Twist, as teleop_twist_keyboard, a joystick node or Nav2 send it): the
+// supervisor walks at it on a short lease (a silent sender stops the robot at the next safe
+// phase); refusals are counted and logged, not answered.
 void ControlService::Impl::handle_cmd_vel() {
   if (!twist_reader.take_latest(twist)) return;
   ++twists_received;
-  GaitRequest req;
   const auto& l = twist.linear();
   const auto& a = twist.angular();
-  const bool zero = l.x() == 0.0 && l.y() == 0.0 && a.z() == 0.0;
-  req.type = zero ? GaitCommandType::kStop : GaitCommandType::kWalk;
-  req.params = {model.gait.step_length, model.gait.step_height, model.gait.period};
-  req.params.by_velocity = true;
-  req.params.twist = {l.x(), l.y(), a.z()};
-  req.params.gait = core.gait().kind();  // the gait of the last walk (tripod at first)
-  req.controller = core.posture().mode();
-  req.lease = kCmdVelTimeout;
   Refusal kind = Refusal::kNone;
-  std::string why;
-  if (!std::isfinite(l.z()) || !std::isfinite(a.x()) || !std::isfinite(a.y())) why = "cmd_vel: a component is not finite";
-  if (why.empty()) why = apply(req, kind);
+  const bool finite = std::isfinite(l.z()) && std::isfinite(a.x()) && std::isfinite(a.y());
+  const std::string why = sup.cmd_vel(l.x(), l.y(), a.z(), finite, kind);
   if (!why.empty()) {
     ++twists_rejected;
     rejected_log.warn("control: cmd_vel rejected: " + why);
@@ -247,7 +189,7 @@ void ControlService::Impl::handle_joint_state(double now) {
   if (imu_reader.take_latest(imu)) {
     imu_sample_ns = dds::to_nanoseconds(imu.header().stamp()).count();
     if (decode_imu(imu, gamma, beta).empty()) {
-      sensors.imu(now, 1e-9 * static_cast<double>(imu_sample_ns));
+      sup.imu(now, 1e-9 * static_cast<double>(imu_sample_ns), gamma, beta);
     }
     imu_missed_in_run = imu_reader.status().deadline_missed;
   }
@@ -272,62 +214,27 @@ void ControlService::Impl::handle_joint_state(double now) {
     window_js = js_missed_in_run;
     window_imu = imu_missed_in_run;
     window_cmd_offered = cmd_offered_missed_in_run;
-    window_ticks = ticks;
+    window_ticks = sup.ticks();
   }
-  sensors.joint_state(now, 1e-9 * static_cast<double>(stamp_ns));
   js_missed_in_run = js_reader.status().deadline_missed;  // misses followed by data: not the shutdown tail
   cmd_offered_missed_in_run = cmd_writer.status().deadline_missed;
-  if (stamp_ns == last_stamp_ns) {  // the same state again (a lockstep resend): the same answer, no second tick
-    cmd.header().stamp(dds::ros_now());
-    cmd.state_stamp(js.header().stamp());
-    cmd.state_seq(js_seq);
-    cmd.seq(++seq);
-    cmd_writer.write(cmd);
-    ++repeated_states;
-    return;
-  }
-  double dt = last_stamp_ns < 0 ? period : 1e-9 * static_cast<double>(stamp_ns - last_stamp_ns);
-  if (!(dt > 0.0) || dt > 10.0 * period) dt = period;  // clock jump or restart of the gateway
-  last_stamp_ns = stamp_ns;
-  if (sensors.stale_imu(now)) watch_sensors(now);
-  robot_time += dt;
-  if (lease_end >= 0.0 && robot_time >= lease_end) {  // an expired WALK: STOP at the next safe phase
-    lease_end = -1.0;
-    ++leases_expired;
-    core.command(GaitCommandType::kStop, core.gait().params());
-    spdlog::info("control: walk lease ran out: stopping at the next safe phase");
-  }
-  core.tick(q, gamma, beta, dt, goal, s, sensors.have_imu());  // no attitude yet: stance held
-  ++ticks;
+  // A repeated stamp (a lockstep resend) gets the same answer, no second tick.
+  const bool ticked = sup.joint_state(now, stamp_ns, q, goal, s) == ControlSupervisor::Answer::kTicked;
+  if (ticked)
+    for (std::size_t k = 0; k < kJoints; ++k) cmd.position()[k] = goal[k];
   cmd.header().stamp(dds::ros_now());
-  for (std::size_t k = 0; k < kJoints; ++k) cmd.position()[k] = goal[k];
   cmd.state_stamp(js.header().stamp());
   cmd.state_seq(js_seq);
   cmd.seq(++seq);
   cmd_writer.write(cmd);
+  if (!ticked) return;
   fill_stability(s, js.header().stamp(), stability);
   if (stability_writer.write(stability)) ++stability_published;
-  if (core.gait().phase() != last_phase) publish_gait_state();
+  if (sup.changed()) publish_gait_state();
 }
 
-// Missing sensor data holds the stance (SensorWatch says when); walking resumes on a new command.
-void ControlService::Impl::watch_sensors(double now) {
-  const SensorFault f = sensors.check(now);
-  if (f != SensorFault::kNone && sensor_fault == SensorFault::kNone) {
-    spdlog::warn("control: {}: holding the stance", to_string(f));
-    sensor_fault = f;
-    core.sensor_fault(to_string(f));
-    publish_gait_state();
-  } else if (f == SensorFault::kNone && sensor_fault != SensorFault::kNone) {
-    spdlog::info("control: sensor data back ({} cleared); walking resumes on a new command", to_string(sensor_fault));
-    sensor_fault = SensorFault::kNone;
-    publish_gait_state();
-  }
-}
-
-// Fault policy (docs/hardware.md): the gateway's own status at ERROR (a servo overheating or
-// overloaded) stops the gait in its fault hold, as missing sensor data does; stand and walk are
-// refused until the gateway reports no fault, and walking resumes only on a new command.
+// Fault policy (docs/hardware.md, ControlSupervisor): the gateway's own status at ERROR (a servo
+// overheating or overloaded) stops the gait in its fault hold, as missing sensor data does.
 void ControlService::Impl::watch_gateway() {
   // /diagnostics is shared by every robot on the domain: every array is looked at (not only the
   // newest, which may be another robot's), and only this robot's gateway status counts.
@@ -336,18 +243,8 @@ void ControlService::Impl::watch_gateway() {
   for (const auto& sample : diags)
     for (const auto& st : sample.data.status()) {
       if (st.name() != gateway_status) continue;
-      const bool error = st.level() == static_cast<std::uint8_t>(hw::DiagLevel::kError);
-      if (error && (!hw_fault || hw_fault_reason != "gateway: " + st.message())) {
-        hw_fault_reason = "gateway: " + st.message();
-        hw_fault = true;
-        core.sensor_fault(hw_fault_reason.c_str());
-        spdlog::warn("control: {}: holding the stance", hw_fault_reason);
+      if (sup.gateway_status(st.level() == static_cast<std::uint8_t>(hw::DiagLevel::kError), st.message()))
         publish_gait_state();
-      } else if (!error && hw_fault) {
-        hw_fault = false;
-        spdlog::info("control: hardware fault cleared ({}); walking resumes on a new command", hw_fault_reason);
-        publish_gait_state();
-      }
     }
 }
 
@@ -356,8 +253,8 @@ void ControlService::Impl::publish_diagnostics() {
   hw::DiagStatus st;
   st.name = "control";
   st.hardware_id = "control";
-  st.message = std::string("gait: ") + to_string(core.gait().phase());
-  st.values.emplace_back("ticks", std::to_string(ticks));
+  st.message = std::string("gait: ") + to_string(sup.core().gait().phase());
+  st.values.emplace_back("ticks", std::to_string(sup.ticks()));
   st.values.emplace_back("invalid_joint_states", std::to_string(invalid_states));
   st.values.emplace_back("cmd_vel_rejected", std::to_string(twists_rejected));
   rejection_report.add_to(st, dds.rejections(), Clock::now());
@@ -391,8 +288,8 @@ void ControlService::Impl::on_joint_state() {
 }
 
 int ControlService::Impl::run() {
-  spdlog::info("control: controller {}, posture law {}, topics under /{}", to_string(core.posture().mode()),
-               to_string(core.posture().law()), o.common.ros_namespace);
+  spdlog::info("control: controller {}, posture law {}, topics under /{}", to_string(sup.core().posture().mode()),
+               to_string(sup.core().posture().law()), o.common.ros_namespace);
   {
     std::lock_guard<std::mutex> lock(mutex);
     publish_gait_state();
@@ -406,7 +303,7 @@ int ControlService::Impl::run() {
     watch_gateway();
     handle_gait_commands(now);
     handle_cmd_vel();
-    watch_sensors(now);
+    if (sup.watch_sensors(now)) publish_gait_state();
     if (now - last_gait_state >= 1.0) {
       publish_gait_state();
       publish_diagnostics();
@@ -423,23 +320,23 @@ int ControlService::Impl::run() {
   for (const auto& [kind, n] : rejected_by_kind) rejected += n;
   // Deadline misses up to the last sample received: the misses after a peer's shutdown are not
   // misses of the run. The totals include them.
-  nlohmann::json j = {{"ticks", ticks}, {"tick_overruns", tick_overruns}, {"invalid_joint_states", invalid_states}, {"repeated_states", repeated_states}, {"ik_failures", core.ik_failures()},
+  nlohmann::json j = {{"ticks", sup.ticks()}, {"tick_overruns", tick_overruns}, {"invalid_joint_states", invalid_states}, {"repeated_states", sup.repeated_states()}, {"ik_failures", sup.core().ik_failures()},
                             {"joint_state_deadline_missed", js_missed_in_run}, {"imu_deadline_missed", imu_missed_in_run},
                             {"joint_state_deadline_missed_total", js_reader.status().deadline_missed},
-                            {"joint_state_samples_lost", js_reader.status().samples_lost}, {"cycles", core.gait().cycles()},
+                            {"joint_state_samples_lost", js_reader.status().samples_lost}, {"cycles", sup.core().gait().cycles()},
                             {"command_deadline_offered_missed", cmd_offered_missed_in_run},
                             {"command_deadline_offered_missed_total", cmd_writer.status().deadline_missed},
-                            {"stability_published", stability_published}, {"walk_leases_expired", leases_expired},
+                            {"stability_published", stability_published}, {"walk_leases_expired", sup.leases_expired()},
                             {"cmd_vel_received", twists_received}, {"cmd_vel_rejected", twists_rejected},
                             {"gait_commands", {{"received", commands_received}, {"accepted", commands_accepted},
                                                {"rejected", rejected}, {"rejected_by_kind", rejected_by_kind}}},
                             {"samples_rejected", rejections_json(dds.rejections())}};
   if (window_open)
-    j["window"] = {{"from_s", o.common.stats_after}, {"ticks", ticks - window_ticks},
+    j["window"] = {{"from_s", o.common.stats_after}, {"ticks", sup.ticks() - window_ticks},
                    {"joint_state_deadline_missed", js_missed_in_run - window_js}, {"imu_deadline_missed", imu_missed_in_run - window_imu},
                    {"command_deadline_offered_missed", cmd_offered_missed_in_run - window_cmd_offered}};
   write_summary(o.common, j.dump());
-  spdlog::info("control: {} ticks, {} invalid joint states, {} IK failures", ticks, invalid_states, core.ik_failures());
+  spdlog::info("control: {} ticks, {} invalid joint states, {} IK failures", sup.ticks(), invalid_states, sup.core().ik_failures());
   return kExitOk;
 }
 

@@ -1,6 +1,7 @@
 #include "hexapod/service/convert.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include <Eigen/Geometry>
 
@@ -64,8 +65,20 @@ std::string decode_joint_state(const sensor_msgs::msg::JointState& msg, const Ro
   return check_positions(msg.name(), msg.position(), model, q);
 }
 
+// A goal beyond a joint's limits is a command error, refused whole (counted and reported by the
+// gateway), never clamped into motion: a controller that asks for it is wrong.
 std::string decode_joint_command(const hexapod_msgs::msg::JointCommand& msg, const RobotModel& model, JointVector& q) {
-  return check_positions(msg.name(), msg.position(), model, q);
+  if (std::string why = check_positions(msg.name(), msg.position(), model, q); !why.empty()) return why;
+  constexpr double kSlack = 1e-6;  // rad: a goal computed at the limit itself
+  for (std::size_t k = 0; k < kJoints; ++k) {
+    const JointSpec& j = model.joint(k);
+    if (q[k] < j.lower - kSlack || q[k] > j.upper + kSlack) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "goal of %s %.4f rad outside its limits [%.4f, %.4f] rad", j.name.c_str(), q[k], j.lower, j.upper);
+      return buf;
+    }
+  }
+  return {};
 }
 
 std::string decode_imu(const sensor_msgs::msg::Imu& msg, double& gamma, double& beta) {

@@ -1,5 +1,6 @@
+#include "hexapod/service/fuzzy_schedule.hpp"
+
 #include "hexapod/fuzzy/gain_scheduler.hpp"
-#include "hexapod/service/control.hpp"
 
 namespace hexapod::service {
 namespace {

@@ -15,6 +15,7 @@
 #include "hexapod/dds/waiter.hpp"
 #include "hexapod/hw/safety.hpp"
 #include "hexapod/service/command_writers.hpp"
+#include "hexapod/supervisor/gateway_core.hpp"
 #include "hexapod/service/convert.hpp"
 #include "hexapod/service/rejections.hpp"
 #include "hexapod/service/latency.hpp"
@@ -27,6 +28,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 namespace profiles = dds::profiles;
 namespace topics = dds::topics;
+using supervisor::CommandMode;
+using supervisor::GatewayCore;
+using supervisor::GatewayPolicy;
+using supervisor::HoldReason;
 
 GatewayPolicy policy_of(const GatewayOptions& o) {
   GatewayPolicy p;
@@ -86,9 +91,7 @@ struct GatewayService::Impl {
   std::unique_ptr<dds::Writer<hexapod_msgs::msg::SimTruth>> truth_writer;
   std::unique_ptr<dds::Reader<hexapod_msgs::msg::GaitState>> gait_reader;  // at_start "relax" only
   hexapod_msgs::msg::GaitState gait;
-  eprosima::fastdds::dds::InstanceHandle_t gait_writer;  // the newest GaitState's writer (a restart changes it)
-  bool gait_writer_seen = false;
-  std::uint32_t gait_last_command = 0;
+  supervisor::GaitStateWatch gait_watch;
   hexapod_msgs::msg::SimTruth truth;
   dds::Waiter waiter;
   GatewayCore core;
@@ -213,16 +216,13 @@ bool GatewayService::Impl::follow_gait() {
   const bool held_before = core.new_control_hold();
   eprosima::fastdds::dds::SampleInfo info;
   while (gait_reader->take_latest(gait, &info)) {
-    const bool active = gait.phase() != hexapod_msgs::msg::GaitState_Constants::PHASE_RELAXED;
-    const bool new_writer = gait_writer_seen && info.publication_handle != gait_writer;
-    const bool verdict = gait.last_command_id() != 0 && (new_writer || gait.last_command_id() != gait_last_command);
     const bool was_holding = core.new_control_hold();
-    core.gait(active, new_writer, !active && verdict && gait.last_command_accepted());
+    supervisor::GaitStateWatch::Writer writer{};
+    for (std::size_t b = 0; b < writer.size(); ++b) writer[b] = info.publication_handle.value[b];
+    gait_watch.see(core, writer, gait.phase() == hexapod_msgs::msg::GaitState_Constants::PHASE_RELAXED,
+                   gait.last_command_id(), gait.last_command_accepted());
     if (core.new_control_hold() && !was_holding)
       spdlog::warn("gateway: a new control service reports RELAX while the robot stands: holding the last goal until it stands");
-    gait_writer = info.publication_handle;
-    gait_writer_seen = true;
-    gait_last_command = gait.last_command_id();
   }
   return core.new_control_hold() != held_before;
 }
@@ -303,27 +303,12 @@ void GatewayService::Impl::publish_diagnostics(const hw::RobotState& s) {
   hw::DiagStatus g;
   g.name = "gateway";
   g.hardware_id = hw->name();
-  g.level = core.mode() == CommandMode::kActive ? hw::DiagLevel::kOk : hw::DiagLevel::kWarn;
-  g.message = std::string("joint commands: ") + to_string(core.mode());
-  if (!o.insecure_warning.empty()) g.message += "; " + o.insecure_warning;
-  if (core.new_control_hold()) {
-    g.level = std::max(g.level, hw::DiagLevel::kWarn);
-    g.message = std::string(to_string(HoldReason::kNewControl)) + "; " + g.message;
-  }
-  if (core.faulted()) {  // ERROR means the gait must stop: the control service holds on it
-    g.level = hw::DiagLevel::kError;
-    g.message = "hardware fault, holding the last safe goal: " + fault_text + "; " + g.message;
-  } else if (last_read == hw::HwResult::kClosed) {
-    g.level = hw::DiagLevel::kError;
-    g.message += "; backend: closed";
-  } else if (last_read != hw::HwResult::kOk) {  // a timeout or a corrupt reply: counted, not a reason to stop
-    g.level = hw::DiagLevel::kWarn;
-    g.message += std::string("; backend: ") + hw::to_string(last_read);
-  }
-  if (writers.conflicted()) {  // ERROR: the control services hold on it
-    g.level = hw::DiagLevel::kError;
-    g.message = "second joint-command writer, holding the last safe goal: " + writers.describe(std::chrono::duration<double>(Clock::now() - t0).count()) + "; " + g.message;
-  }
+  const supervisor::GatewayHealth health = supervisor::gateway_health(
+      core, fault_text, last_read, writers.conflicted(),
+      writers.conflicted() ? writers.describe(std::chrono::duration<double>(Clock::now() - t0).count()) : std::string(),
+      o.insecure_warning);
+  g.level = health.level;
+  g.message = health.message;
   auto kv = [&](const char* k, const std::string& v) { g.values.emplace_back(k, v); };
   kv("cycles", std::to_string(cs.cycles));
   kv("overruns", std::to_string(cs.overruns));

@@ -7,7 +7,7 @@ find_package(CLI11 REQUIRED)
 
 hexapod_library(hexapod_sim AREA sim
   SOURCES errors.cpp mjcf.cpp world.cpp servo.cpp imu.cpp sim_backend.cpp render.cpp png_writer.cpp
-          servo_options.cpp world_draw.cpp
-  PUBLIC hexapod_hw hexapod_servo mujoco::mujoco Eigen3::Eigen CLI11::CLI11
+          world_draw.cpp
+  PUBLIC hexapod_hw hexapod_servo mujoco::mujoco Eigen3::Eigen
   PRIVATE OpenGL::EGL PNG::PNG yaml-cpp)
-hexapod_executable(hexapod_mjcf SOURCES mjcf_main.cpp LIBS hexapod_sim)
+hexapod_executable(hexapod_mjcf SOURCES mjcf_main.cpp LIBS hexapod_sim CLI11::CLI11)

@@ -150,5 +150,16 @@ TEST(Gait, Step2GuardWaitsForTheCogThenTimesOut) {
   EXPECT_EQ(g.fault_reason(), nullptr);
 }
 
+// The walking phases by name, for the wire's numbers too (GaitState.phase).
+TEST(GaitPhases, WalkingIsTheTripodsStepsAndTheWaveGaitsPhases) {
+  for (GaitPhase p : {GaitPhase::kStep2, GaitPhase::kStep3, GaitPhase::kStep4, GaitPhase::kStepIn, GaitPhase::kWalk,
+                      GaitPhase::kStepOut})
+    EXPECT_TRUE(is_walking(p)) << to_string(p);
+  for (GaitPhase p : {GaitPhase::kRelaxed, GaitPhase::kStand, GaitPhase::kHold}) EXPECT_FALSE(is_walking(p)) << to_string(p);
+  EXPECT_TRUE(is_walking(std::uint8_t{3}));
+  EXPECT_FALSE(is_walking(std::uint8_t{5}));
+  EXPECT_FALSE(is_walking(std::uint8_t{200}));
+}
+
 }  // namespace
 }  // namespace hexapod

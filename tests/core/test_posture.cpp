@@ -125,6 +125,35 @@ TEST(Posture, PositionalLawIsTheAngleItself) {
   EXPECT_NEAR(c.theta_c_y(), 0.0, 1e-12);
 }
 
+// The other literal reading: delta_theta (deg) added to theta_c every tick, whatever dt: the
+// integrating law with its gains times 1/dt.
+TEST(Posture, IncrementalLawStepsTheAngleEachTick) {
+  PostureOptions o;
+  o.law = PostureLaw::kIncremental;
+  o.rate_filter_tau = 1e-9;
+  o.max_compensation = 1.0;
+  PostureController inc(ControllerMode::kLinearSmall, nullptr, o);
+  o.law = PostureLaw::kIntegrating;
+  o.custom = {0.2 / 0.02, 0.3 / 0.02, 0.05 / 0.02, 0.05 / 0.02};
+  PostureController integ(ControllerMode::kLinearCustom, nullptr, o);
+  const Eigen::Vector2d e(0.002, -0.001);  // 2 mm, -1 mm: 0.4 and -0.3 deg a tick
+  for (int k = 0; k < 5; ++k) {
+    inc.update(e, 0.02, true);
+    integ.update(e, 0.02, true);
+  }
+  EXPECT_NEAR(inc.theta_c_x(), 5 * 0.4 * M_PI / 180, 1e-9);
+  EXPECT_NEAR(inc.theta_c_y(), 5 * -0.3 * M_PI / 180, 1e-9);
+  EXPECT_NEAR(inc.theta_c_x(), integ.theta_c_x(), 1e-12);
+  EXPECT_NEAR(inc.theta_c_y(), integ.theta_c_y(), 1e-12);
+  // Bounded like the others.
+  for (int k = 0; k < 1000; ++k) inc.update(e, 0.02, true);
+  EXPECT_NEAR(inc.theta_c_x(), 1.0, 1e-12);
+  PostureLaw law{};
+  EXPECT_TRUE(parse_posture_law("incremental", law));
+  EXPECT_EQ(law, PostureLaw::kIncremental);
+  EXPECT_STREQ(to_string(PostureLaw::kIncremental), "incremental");
+}
+
 TEST(Posture, CustomGainsAndLawNamesParse) {
   PostureOptions o;
   o.custom = {1.0, 2.0, 0.0, 0.0};

@@ -14,11 +14,13 @@
 #include "hexapod/dds/waiter.hpp"
 #include "process.hpp"
 #include "sample_data.hpp"
+#include "wait.hpp"
 
 namespace {
 
 using namespace std::chrono_literals;
 namespace hd = hexapod::dds;
+using hexapod::test::wait_until;
 using hd::test::Child;
 using hd::test::TopicOf;
 
@@ -168,7 +170,9 @@ TEST(Deadline, MissIsReportedWithinTwoPeriodsAfterThePublisherStops) {
   ASSERT_EQ(last_index, 49);
   EXPECT_EQ(first_miss_ns.load(), 0) << "deadline missed while samples flowed every period";
   const auto requested = 3 * hd::kDefaultLoopPeriod;  // sensor_stream_reader deadline
-  std::this_thread::sleep_for(2 * requested + 20ms);
+  // The miss's timing is checked below against the last sample; here only that it came.
+  ASSERT_TRUE(wait_until([&] { return first_miss_ns.load() != 0; }, 10s, 5ms))
+      << "no deadline miss reported within 10 s of the publisher's last sample";
   ASSERT_NE(first_miss_ns.load(), 0) << "no deadline miss reported after the publisher stopped";
   const auto delay = std::chrono::nanoseconds(first_miss_ns.load() - last_ns);
   EXPECT_LE(delay, 2 * requested) << "miss reported " << delay.count() / 1000 << " us after the last sample";

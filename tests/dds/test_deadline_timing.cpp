@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <fstream>
 #include <mutex>
 #include <thread>
@@ -16,11 +17,13 @@
 #include "hexapod/dds/context.hpp"
 #include "hexapod/dds/event_log.hpp"
 #include "process.hpp"
+#include "wait.hpp"
 
 namespace {
 
 using namespace std::chrono_literals;
 namespace hd = hexapod::dds;
+using hexapod::test::hold_for;
 
 // The sensor stream's profiles at 500 Hz: 4 ms offered, 6 ms requested.
 constexpr double kScale = 0.1;
@@ -67,7 +70,7 @@ TEST(DeadlineTiming, RequestedMissIsNeverReportedBeforeTheDeadline) {
   constexpr int kRounds = 5;
   for (int k = 0; k < kRounds; ++k) {
     writer.write(js);
-    std::this_thread::sleep_for(40ms);  // silence: a miss about 6 ms after the sample, then more
+    hold_for(40ms);  // fixed silence: a miss about 6 ms after the sample, then more
   }
   std::lock_guard<std::mutex> lock(m);
   ASSERT_EQ(arrivals.size(), static_cast<std::size_t>(kRounds));
@@ -98,7 +101,7 @@ TEST(DeadlineTiming, OfferedMissIsCountedOnlyOnceTheDeadlineHasPassed) {
     for (int k = 0; k < 5; ++k) {
       writes.push_back(hd::EventLog::now_ns());
       writer.write(js);
-      std::this_thread::sleep_for(30ms);  // every silence a real miss, 4 ms after the write or later
+      hold_for(30ms);  // fixed silence: every one a real miss, 4 ms after the write or later
     }
     missed = writer.status().deadline_missed - before;
     early = writer.status().deadline_early_reports;

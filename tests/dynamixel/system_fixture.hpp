@@ -5,6 +5,7 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -76,6 +77,10 @@ class SystemFixture : public ::testing::Test {
     a.insert(a.end(), {"--backend", "dynamixel", "--servo-port", servo_pty_, "--imu-port", imu_pty_,
                        "--reply-timeout-us", "20000"});
     a.insert(a.end(), extra.begin(), extra.end());
+    // Real hardware needs --secure or, on purpose, --insecure (the emulated robot of most tests).
+    if (std::find(extra.begin(), extra.end(), "--secure") == extra.end() && std::find(extra.begin(), extra.end(), "--no-insecure") == extra.end())
+      a.push_back("--insecure");
+    a.erase(std::remove(a.begin(), a.end(), std::string("--no-insecure")), a.end());
     gateway_ = std::make_unique<dds::test::Child>(a, dds::test::temp_path("gateway.err"), dds::test::temp_path("gateway.out"));
   }
   void start_control() {

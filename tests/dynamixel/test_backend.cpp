@@ -8,11 +8,13 @@
 
 #include "emulated_robot.hpp"
 #include "hexapod/servo/units.hpp"
+#include "wait.hpp"
 
 namespace dx = hexapod::dynamixel;
 using hexapod::kJoints;
 using hexapod::hw::HwResult;
 using hexapod::test::EmulatedRobot;
+using hexapod::test::hold_for;
 using hexapod::test::read_sync_log;
 using hexapod::test::wait_for_sync_log;
 
@@ -74,7 +76,7 @@ TEST_F(EmulatedRobot, SilentServoIsNamedAndTorqueIsRefused) {
   hexapod::hw::JointTargets t;
   EXPECT_EQ(backend->write(t), HwResult::kClosed);
   EXPECT_FALSE(backend->torque_on());
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  hold_for(std::chrono::milliseconds(100));  // fixed: NOTHING may reach the bus meanwhile
   EXPECT_TRUE(read_sync_log(log_path()).empty());  // nothing, in particular no torque, reached the bus
 }
 
@@ -238,6 +240,8 @@ TEST_F(EmulatedRobot, DeadServoCostsAtMostItsBudget) {
   o.probe_every = 1000;
   auto backend = dx::make_dynamixel_backend(model_, o);
   ASSERT_EQ(backend->start(), HwResult::kOk);
+  // Past the emulator's --silent-after 0.5 s (its own clock, started before start()). Not polled:
+  // every read() is a cycle the dead-servo count below depends on.
   std::this_thread::sleep_for(std::chrono::milliseconds(600));
   hexapod::hw::RobotState st;
   const int k = joint_of_id(9);
@@ -339,9 +343,11 @@ TEST_F(EmulatedRobot, ImuGoesStaleWhenFramesStopAndGarbageIsCounted) {
     was_valid = was_valid || st.imu.valid;
   }
   EXPECT_TRUE(was_valid);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // frames stop at 0.5 s
+  // Frames stop at 0.5 s of the emulator's own clock (started as it printed its port); not
+  // polled: a read() would drain the frames the next line drains.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   backend->read(seconds_since(t0), st);  // drains the frames sent until then
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  hold_for(std::chrono::milliseconds(200));  // fixed: a silence past the 0.1 s stale timeout
   EXPECT_EQ(backend->read(seconds_since(t0), st), HwResult::kOk);  // stale is not a bus failure
   EXPECT_FALSE(st.imu.valid);
   std::vector<hexapod::hw::DiagStatus> diag;

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "system_fixture.hpp"
+#include "wait.hpp"
 
 namespace hexapod::test {
 namespace {
@@ -50,7 +51,7 @@ TEST_F(DynamixelSafety, NoGoalAndNoTorqueBeforeTheFirstJointCommand) {
   ASSERT_NO_FATAL_FAILURE(start_robot({}, {}, /*control=*/false));
   sensor_msgs::msg::JointState s;
   ASSERT_TRUE(wait_for_joint_state(js, s)) << gateway_output();
-  std::this_thread::sleep_for(milliseconds(1500));  // past the safe timeout (1 s) that used to stand it up
+  hold_for(milliseconds(1500));  // fixed: NOTHING may move, past the safe timeout (1 s) that used to stand it up
   const auto before = read_sync_log(servo_log());
   EXPECT_EQ(first_line(before, kGoalPosition), -1) << "a goal was written before any joint command";
   EXPECT_EQ(first_line(before, kTorqueEnable, 1), -1) << "torque on before any joint command";
@@ -75,13 +76,20 @@ TEST_F(DynamixelSafety, TorqueOnlyBetweenStandAndRelaxOfTheControlService) {
   ASSERT_NO_FATAL_FAILURE(start_robot());
   sensor_msgs::msg::JointState s;
   ASSERT_TRUE(wait_for_joint_state(js, s)) << gateway_output();
-  std::this_thread::sleep_for(milliseconds(1500));
+  hold_for(milliseconds(1500));  // fixed: no goal and no torque may reach the bus while relaxed
   const auto before = read_sync_log(servo_log());
   EXPECT_EQ(first_line(before, kGoalPosition), -1) << "a goal was written while the gait was relaxed";
   EXPECT_EQ(first_line(before, kTorqueEnable, 1), -1) << "torque on while the gait was relaxed";
   ASSERT_EQ(stand_when_ready(), 0);
-  std::this_thread::sleep_for(milliseconds(1000));
-  const auto standing = read_sync_log(servo_log());
+  hold_for(milliseconds(1000));  // fixed: a standing second, in which torque must not go off (checked below)
+  std::vector<SyncLine> standing;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        standing = read_sync_log(servo_log());
+        return first_line(standing, kGoalPosition) >= 0 && first_line(standing, kTorqueEnable, 1) >= 0;
+      },
+      std::chrono::seconds(10)))
+      << "no goal and torque on in the servo log within 10 s of stand\n" << gateway_output();
   const int goal = first_line(standing, kGoalPosition), on = first_line(standing, kTorqueEnable, 1);
   ASSERT_GE(goal, 0) << "no goal after stand";
   EXPECT_GT(on, goal) << "torque on before the first goal";
@@ -127,7 +135,7 @@ TEST_F(DynamixelSafety, TheRelaxSafeStateTurnsTorqueOff) {
   start_gateway({"--safe-state", "relax", "--safe-timeout", "0.3"});
   start_control();
   ASSERT_EQ(stand_when_ready(), 0);
-  std::this_thread::sleep_for(milliseconds(2000));  // the rate-limited stand-up
+  hold_for(milliseconds(2000));  // fixed: the rate-limited stand-up, commanded: torque must NOT go off
   ASSERT_EQ(first_line(read_sync_log(servo_log()), kTorqueEnable, 0), -1) << "torque off while commanded";
   control_->signal(SIGKILL);
   const auto log = wait_for_sync_log(servo_log(), read_sync_log(servo_log()).size() + 1, 5000);

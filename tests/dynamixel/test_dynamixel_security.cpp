@@ -41,7 +41,21 @@ TEST_F(UnsecuredRobot, TheGatewaySaysAtStartAndOnDiagnosticsThatAnyoneOnTheDomai
   ASSERT_GE(messages.size(), 2u) << gateway_output();
   for (const auto& m : messages) EXPECT_NE(m.find(anyone() + " can move this robot"), std::string::npos) << m;
   const std::string out = gateway_output();
-  EXPECT_NE(out.find("[warning] hexapod_gateway: real hardware without --secure: " + anyone()), std::string::npos) << out;
+  EXPECT_NE(out.find("[warning] hexapod_gateway: real hardware without --secure (--insecure): " + anyone()), std::string::npos) << out;
+}
+
+// Closed by default: without --secure, and without --insecure to say so on purpose, the gateway of
+// the real robot refuses to start, naming both ways out; it never opened the bus.
+TEST_F(UnsecuredRobot, WithoutSecureOrInsecureTheGatewayRefusesToStart) {
+  ASSERT_NO_FATAL_FAILURE(start_emulators());
+  start_gateway({"--no-insecure"});
+  const auto rc = gateway_->wait(std::chrono::seconds(10));
+  ASSERT_TRUE(rc.has_value()) << "the gateway started without --secure or --insecure\n" << gateway_output();
+  EXPECT_EQ(*rc, 64) << gateway_output();
+  const std::string out = gateway_output();
+  EXPECT_NE(out.find("--backend dynamixel needs --secure DIR"), std::string::npos) << out;
+  EXPECT_NE(out.find("or --insecure"), std::string::npos) << out;
+  EXPECT_EQ(out.find("gateway: backend"), std::string::npos) << out;  // never up
 }
 
 TEST_F(UnsecuredRobot, SecuredTheGatewaySaysNothingOfTheKind) {

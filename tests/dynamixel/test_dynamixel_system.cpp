@@ -13,6 +13,7 @@
 
 #include "hexapod/core/kinematics.hpp"
 #include "system_fixture.hpp"
+#include "wait.hpp"
 
 namespace hexapod::test {
 namespace {
@@ -67,7 +68,9 @@ TEST_F(DynamixelSystem, WalkingSendsTripodGoalsWithinTheJointLimitsToTheVirtualS
   // gait (a sensor fault, GaitState says so): such a window is walked once more.
   for (int attempt = 0; attempt < 3; ++attempt) {
     ASSERT_EQ(stand_when_ready(), 0);
-    std::this_thread::sleep_for(milliseconds(1500));  // the rate-limited stand-up from q = 0
+    // The rate-limited stand-up from q = 0. A fixed time: the gait is in step 1 from the accepted
+    // STAND on, and the gateway's rate limit reports no "reached".
+    std::this_thread::sleep_for(milliseconds(1500));
     ASSERT_EQ(cmd({"walk", "--controller", "none", "--gait-period", "1.6", "--step-height", "0.03"}), 0);
     first = goal_lines(servo_log()).size();
     hexapod_msgs::msg::GaitState g;
@@ -298,11 +301,26 @@ TEST_F(DynamixelSystem, AnOverloadWhileWalkingHoldsTheGoalsAndFaultsTheGaitNamin
   while (since() < kFaultUntil + 1.5) std::this_thread::sleep_for(milliseconds(50));
   EXPECT_EQ(cmd({"stand", "--controller", "none"}, &why), 0) << why;
   EXPECT_EQ(cmd({"walk", "--controller", "none"}, &why), 0) << why;
-  std::this_thread::sleep_for(milliseconds(1600));
+  // Walked until the goals follow the walk again: 10 distinct goals past the fault (the check at
+  // the end), about a gait cycle (1.6 s); the servo log read again until then.
+  std::vector<std::pair<double, SyncLine>> lines;
+  EXPECT_TRUE(wait_until(
+      [&] {
+        lines = read_sync_log_timed(servo_log());
+        const SyncLine* first_held = nullptr;
+        std::set<std::vector<std::pair<int, int>>> moved;
+        for (const auto& [t, line] : lines) {
+          if (line.address != 30) continue;
+          if (first_held == nullptr && t > kFaultFrom + 0.2 && t < kFaultUntil) first_held = &line;
+          if (first_held != nullptr && t > kFaultUntil + 0.5 && line.values != first_held->values) moved.insert(line.values);
+        }
+        return moved.size() >= 10;
+      },
+      std::chrono::seconds(10), milliseconds(50)))
+      << "the goals did not follow the walk again within 10 s (checked below)";
 
   // The gateway held one goal from just after the fault began until it cleared.
   std::vector<const SyncLine*> held;
-  const auto lines = read_sync_log_timed(servo_log());
   for (const auto& [t, line] : lines)
     if (line.address == 30 && t > kFaultFrom + 0.2 && t < kFaultUntil) held.push_back(&line);
   ASSERT_GT(held.size(), 50u);  // 25 Hz for 3.8 s, minus a loaded machine's hiccups

@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "hexapod/dynamixel/imu_tracker.hpp"
 #include "hexapod/protocol/wit.hpp"
 
 namespace wit = hexapod::wit;

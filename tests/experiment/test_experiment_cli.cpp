@@ -120,7 +120,7 @@ TEST(ExperimentRun, TinyGridWritesEveryOutput) {
                                          "held", "min_margin_m", "mean_margin_m", "true_min_margin_m",
                                          "true_unstable_fraction", "max_tilt_deg", "max_imu_x_deg", "distance_m",
                                          "distance_per_min_m", "step2_wait_s", "walk_time_s", "cycles",
-                                         "true_min_margin_all_m"};
+                                         "true_min_margin_all_m", "outside_s", "outside_s_per_m", "task_m", "task_time_s"};
   EXPECT_EQ(summary[0], columns);
   const std::string report = slurp(dir / "report.md");
   std::size_t row = 1;

@@ -1,9 +1,10 @@
-// The project's headline result (docs/experiments.md), through the real processes: hexapod_control
-// and hexapod_gateway --backend sim --lockstep over DDS, run by hexapod_experiment --engine dds.
-// On 26 deg uphill the default controller (fuzzy PD, integrating law) climbs with the true
-// margin (the simulator's centre of mass against the feet in contact) above zero in every seed;
-// without control the robot is statically unstable for a fifth of the walk and slides back.
-// And the in-process engine of the study gives the DDS run's figures.
+// The project's headline result (README, docs/experiments/claims/claims.md), through the real
+// processes: hexapod_control and hexapod_gateway --backend sim --lockstep --world randomised over
+// DDS, run by hexapod_experiment --engine dds, on the test set's worlds 1-10 (fixed here). On
+// 26 deg uphill the default controller (fuzzy PD, integrating law) does the study's task (walk
+// 0.5 m along the heading within 30 s, never overturned or held) in most worlds, and without
+// control the robot fails it in most. And the in-process engine of the study gives the
+// processes' figures in the same world.
 #include <signal.h>
 #include <unistd.h>
 
@@ -74,51 +75,58 @@ Summary experiment(const std::vector<std::string>& args, const std::string& name
   return s;
 }
 
-TEST(Headline, On26DegUphillFuzzyKeepsTheTrueMarginWhereNoControlSlidesBack) {
-  for (int seed = 1; seed <= 3; ++seed) {
-    SCOPED_TRACE("seed " + std::to_string(seed));
-    const Summary s = experiment({"--engine", "dds", "--slopes", "26", "--controllers", "none,fuzzy", "--duration", "20",
-                                  "--seed", std::to_string(seed), "--domain",
-                                  std::to_string(hexapod::dds::test::random_domain())},
-                                 "dds26_" + std::to_string(seed), "summary.csv");
-    SCOPED_TRACE(last_summary_text());
-    ASSERT_EQ(s.size(), 2u);
-    // Fuzzy PD: climbs, never held, the true margin positive wherever three feet are down and
-    // the COM outside the feet in contact only at the tripod's swaps (under 10 % of the walk).
-    EXPECT_EQ(num(s, "fuzzy", "overturned"), 0.0);
-    EXPECT_EQ(num(s, "fuzzy", "held"), 0.0);
-    EXPECT_GT(num(s, "fuzzy", "true_min_margin_m"), 0.0);
-    EXPECT_LT(num(s, "fuzzy", "true_unstable_fraction"), 0.1);
-    EXPECT_GT(num(s, "fuzzy", "distance_per_min_m"), 1.5);
-    // No control: statically unstable for over a fifth of the walk, and no progress up the slope.
-    // Never held either: the figures are those of a walk (a hold used to come from the host's
-    // scheduling, judged on the wall clock: control --lockstep, tests/system/test_lockstep.cpp).
-    EXPECT_EQ(num(s, "none", "held"), 0.0);
-    EXPECT_GT(num(s, "none", "true_unstable_fraction"), 0.2);
-    EXPECT_LT(num(s, "none", "distance_per_min_m"), 0.3);
+bool task_done(const Summary& s, const std::string& ctrl) {
+  return num(s, ctrl, "overturned") == 0.0 && num(s, ctrl, "held") == 0.0 && std::isfinite(num(s, ctrl, "task_time_s"));
+}
+
+const std::vector<std::string> kTask{"--world", "randomised", "--task", "0.5", "--duration", "30"};
+
+// The README's headline on these ten worlds, with room for one world near its tipping point to go
+// the other way between the engines: in-process fuzzy did the task in worlds 2, 3, 4, 6, 8, 9
+// and 10, no control in world 2 only, 10 of its 20 runs overturned
+// (docs/experiments/claims/runs.csv, 26 deg, heading 0); through the processes the same worlds.
+TEST(Headline, On26DegUphillOnRandomisedWorldsFuzzyDoesTheTaskWhereNoControlFails) {
+  int fuzzy = 0, none = 0;
+  std::string seen;
+  for (int world = 1; world <= 10; ++world) {
+    SCOPED_TRACE("world " + std::to_string(world));
+    std::vector<std::string> args{"--engine", "dds", "--slopes", "26", "--controllers", "none,fuzzy", "--jobs", "2",
+                                  "--seed", std::to_string(world), "--domain", std::to_string(hexapod::dds::test::random_domain())};
+    args.insert(args.end(), kTask.begin(), kTask.end());
+    const Summary s = experiment(args, "dds26_" + std::to_string(world), "summary.csv");
+    ASSERT_EQ(s.size(), 2u) << last_summary_text();
+    fuzzy += task_done(s, "fuzzy") ? 1 : 0;
+    none += task_done(s, "none") ? 1 : 0;
+    seen += "world " + std::to_string(world) + ":\n" + last_summary_text();
   }
+  SCOPED_TRACE(seen);
+  EXPECT_GE(fuzzy, 6) << "fuzzy did the task in " << fuzzy << " of 10 worlds";
+  EXPECT_LE(none, 2) << "no control did the task in " << none << " of 10 worlds";
 }
 
 // The study runs in-process (include/hexapod/experiment/inproc.hpp): the same control core, safety filter and
-// simulator in the gateway's lockstep order. It must give what the processes give.
-TEST(Headline, InProcessRunMatchesTheDdsRunOfTheSameCombination) {
-  const std::vector<std::string> common{"--slopes", "18", "--controllers", "fuzzy", "--duration", "12"};
-  std::vector<std::string> dds{"--engine", "dds", "--seed", "1", "--domain", std::to_string(hexapod::dds::test::random_domain())};
-  std::vector<std::string> inproc{"--engine", "inproc", "--seeds", "1", "--max-start-delay", "0"};
-  dds.insert(dds.end(), common.begin(), common.end());
-  inproc.insert(inproc.end(), common.begin(), common.end());
-  const Summary a = experiment(dds, "dds18", "summary.csv");
+// simulator in the gateway's lockstep order. It must give what the processes give, in the same randomised world.
+TEST(Headline, InProcessRunMatchesTheDdsRunOfTheSameWorld) {
+  const std::vector<std::string> common{"--slopes", "26", "--controllers", "none,fuzzy", "--max-start-delay", "0"};
+  std::vector<std::string> dds{"--engine", "dds", "--seed", "2", "--domain", std::to_string(hexapod::dds::test::random_domain())};
+  std::vector<std::string> inproc{"--engine", "inproc", "--first-seed", "2", "--seeds", "1"};
+  for (auto* v : {&dds, &inproc}) {
+    v->insert(v->end(), common.begin(), common.end());
+    v->insert(v->end(), kTask.begin(), kTask.end());
+  }
+  const Summary a = experiment(dds, "dds26", "summary.csv");
   SCOPED_TRACE("dds: " + last_summary_text());
-  const Summary b = experiment(inproc, "inproc18", "runs.csv");
+  const Summary b = experiment(inproc, "inproc26", "runs.csv");
   SCOPED_TRACE("inproc: " + last_summary_text());
-  ASSERT_EQ(a.count("fuzzy"), 1u);
-  ASSERT_EQ(b.count("fuzzy"), 1u);
-  EXPECT_EQ(num(a, "fuzzy", "held"), 0.0);
-  EXPECT_NEAR(num(a, "fuzzy", "cycles"), num(b, "fuzzy", "cycles"), 1.0);
-  EXPECT_NEAR(num(a, "fuzzy", "min_margin_m"), num(b, "fuzzy", "min_margin_m"), 0.003);
-  EXPECT_NEAR(num(a, "fuzzy", "true_min_margin_m"), num(b, "fuzzy", "true_min_margin_m"), 0.005);
-  EXPECT_NEAR(num(a, "fuzzy", "distance_m"), num(b, "fuzzy", "distance_m"), 0.1 * num(a, "fuzzy", "distance_m"));
-  EXPECT_NEAR(num(a, "fuzzy", "step2_wait_s"), num(b, "fuzzy", "step2_wait_s"), 0.5);
+  for (const char* c : {"none", "fuzzy"}) {
+    SCOPED_TRACE(c);
+    ASSERT_EQ(a.count(c), 1u);
+    ASSERT_EQ(b.count(c), 1u);
+    EXPECT_EQ(task_done(a, c), task_done(b, c));
+    EXPECT_NEAR(num(a, c, "task_time_s"), num(b, c, "task_time_s"), 1.0);
+    EXPECT_NEAR(num(a, c, "true_min_margin_m"), num(b, c, "true_min_margin_m"), 0.005);
+    EXPECT_NEAR(num(a, c, "step2_wait_s"), num(b, c, "step2_wait_s"), 0.5);
+  }
 }
 
 }  // namespace

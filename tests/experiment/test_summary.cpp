@@ -46,6 +46,28 @@ TEST(Summary, TrueMinimumOverSettledSupportsTheFractionOverEverySample) {
   EXPECT_DOUBLE_EQ(s.true_unstable_fraction, 2.0 / 8.0);
 }
 
+// The fixed task: the time from the first walking row to the row that reached the distance;
+// the time outside the feet counts fewer than 3 feet down and a negative true margin, per metre.
+TEST(Summary, TaskTimeAndTimeOutsideTheFeetPerMetre) {
+  const std::array<bool, kLegs> a{false, true, false, true, false, true}, two{false, true, false, true, false, false};
+  std::vector<Row> rows;
+  for (int k = 0; k < 40; ++k) {
+    rows.push_back(make_row(k, k < 5 ? 1 : 3, k < 10 ? 0 : 1, 0.03));  // STAND, then walking from row 5
+    rows.back().contact = k == 20 ? two : a;
+    rows.back().true_margin_m = k == 30 || k == 31 ? -0.01 : 0.02;
+    rows.back().distance_m = 0.01 * k;
+  }
+  assign_times(rows);
+  const RunSummary s = summarize(rows, 22.0, "fuzzy", 2, "", 0.25);
+  EXPECT_DOUBLE_EQ(s.task_m, 0.25);
+  EXPECT_NEAR(s.task_time_s, 0.02 * (25 - 5), 1e-9);  // 0.25 m at row 25, walking since row 5
+  EXPECT_NEAR(s.outside_s, 3 * 0.02, 1e-9);           // rows 20, 30, 31
+  EXPECT_NEAR(s.outside_s_per_m, 3 * 0.02 / 0.39, 1e-9);
+  // Not reached: NaN, not a time.
+  EXPECT_TRUE(std::isnan(summarize(rows, 22.0, "fuzzy", 2, "", 0.5).task_time_s));
+  EXPECT_TRUE(std::isnan(summarize(rows, 22.0, "fuzzy", 2, "").task_time_s));
+}
+
 TEST(Summary, MarginWindowIsWalkingAfterTheFirstCycleUntilTheOverturn) {
   std::vector<Row> rows{
       make_row(0, 1, 0, 0.001),   // standing (step 1): excluded
@@ -113,15 +135,18 @@ TEST(Summary, SummaryCsvHasExactlyTheIssueColumns) {
   s.step2_wait_s = 2.25;
   s.walk_time_s = 5.0;
   s.true_min_margin_all_m = -0.004;
+  s.outside_s = 0.5;
+  s.outside_s_per_m = 4.0;
+  s.task_m = 0.5;
   write_summary_line(out, s);
   // The issue's columns (slope ... cycles) with the study's (direction, law, seed, ground truth,
   // throughput) among them.
   EXPECT_EQ(out.str(),
             "slope_deg,direction_deg,controller,posture_law,seed,overturned,held,min_margin_m,mean_margin_m,"
             "true_min_margin_m,true_unstable_fraction,max_tilt_deg,max_imu_x_deg,distance_m,distance_per_min_m,"
-            "step2_wait_s,walk_time_s,cycles,true_min_margin_all_m\n"
+            "step2_wait_s,walk_time_s,cycles,true_min_margin_all_m,outside_s,outside_s_per_m,task_m,task_time_s\n"
             "22,45,linear-large,positional,4,1,0,0.012300,0.045600,-0.002000,0.2500,61.250,54.500,0.1250,1.5000,2.250,5.000,3,"
-            "-0.004000\n");
+            "-0.004000,0.500,4.000,0.5,nan\n");
 }
 
 TEST(Summary, RunCsvHasOneLinePerStabilitySampleAndNamesTheLegs) {

@@ -29,6 +29,7 @@
 
 #include "netns.hpp"
 #include "robot_processes.hpp"
+#include "wait.hpp"
 
 namespace hexapod::interop_test {
 namespace {
@@ -36,6 +37,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using SysClock = std::chrono::system_clock;
 using std::chrono::milliseconds;
+using hexapod::test::hold_for;
 
 constexpr double kSafeTimeoutS = 0.5;
 
@@ -221,11 +223,13 @@ TEST_F(LossyNetwork, TenPercentLossDegradesSensorsWithoutAFaultStormAndAnOutageI
     while (Clock::now() - from < limit) {
       ++walk_commands;
       if (cmd(net, "walk", &out, nullptr) != 0) {
-        std::this_thread::sleep_for(milliseconds(200));
+        std::this_thread::sleep_for(milliseconds(200));  // a retry's pause
         continue;
       }
       if (first_accepted_ms < 0.0) first_accepted_ms = std::chrono::duration<double, std::milli>(Clock::now() - from).count();
-      std::this_thread::sleep_for(milliseconds(1500));
+      // Fixed: the walk must still be on 1.5 s after the accepted command (a gap in the data
+      // would have held it by then); waiting for "walking" would accept a walk about to hold.
+      hold_for(milliseconds(1500));
       *last = snap();
       if (!last->c.empty() && is_walking(last->lc()) && !last->lc()["gait"]["fault"].get<bool>()) return true;
     }
@@ -235,7 +239,7 @@ TEST_F(LossyNetwork, TenPercentLossDegradesSensorsWithoutAFaultStormAndAnOutageI
   // 1. No loss: the reference rates.
   Snapshot clean0;
   ASSERT_TRUE(walk_until_walking(std::chrono::seconds(25), &clean0)) << out << logs();
-  std::this_thread::sleep_for(milliseconds(4000));
+  hold_for(milliseconds(4000));  // fixed: the 4 s reference window of the rates
   const Snapshot clean1 = snap();
   ASSERT_FALSE(clean0.r.empty()) << mon_r.stderr_text();
   const std::size_t clean_walks = static_cast<std::size_t>(walk_commands);
@@ -252,7 +256,7 @@ TEST_F(LossyNetwork, TenPercentLossDegradesSensorsWithoutAFaultStormAndAnOutageI
     EXPECT_EQ(rc, 0) << out;
     cmd_ms.push_back(ms);
   }
-  std::this_thread::sleep_for(milliseconds(500));
+  hold_for(milliseconds(500));  // fixed: the end of the lossy window (rates are on the monitors' own clock)
   const Snapshot lossy1 = snap();
   const long dropped_r = dropped(net.robot()), dropped_c = dropped(net.monitor());
   const auto loss_to = SysClock::now();
@@ -262,7 +266,7 @@ TEST_F(LossyNetwork, TenPercentLossDegradesSensorsWithoutAFaultStormAndAnOutageI
   // safe timeout; then the link is back and a new walk command resumes the walk.
   const LossSet outage_set = set_loss(net, 100);
   const auto outage_robot = outage_set.robot, outage_control = outage_set.control;
-  std::this_thread::sleep_for(milliseconds(1500));
+  hold_for(milliseconds(1500));  // fixed: the outage itself, past the deadlines and the safe timeout
   const Snapshot outage = snap();
   set_loss(net, 0);
   walk_commands = 0;

@@ -35,6 +35,8 @@ TEST(ManyParticipants, ThirteenOnThePlainLoopbackProfileAllFindEachOther) {
     robots.push_back(std::make_unique<RobotProcesses>(o));
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // ids in start order
   }
+  // Fixed times on purpose: the participant ids are the subject, and a participant of the test's
+  // made earlier to watch the robots start would take one of them (it must be the thirteenth).
   std::this_thread::sleep_for(std::chrono::seconds(1));
   dds::ContextOptions co;
   co.qos_file = HEXAPOD_DEFAULT_QOS_FILE;

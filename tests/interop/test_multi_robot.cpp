@@ -116,7 +116,9 @@ TEST(MultiRobot, EachControlCommandsOnlyItsOwnGatewayAndEachMonitorSeesOnlyItsRo
   RobotProcesses robot1(o1), robot2(o2);
   ASSERT_EQ(run("hexapod_cmd", "robot1", {"stand"}), 0);
   ASSERT_EQ(run("hexapod_cmd", "robot2", {"stand"}), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // both settle in their stance
+  // Both settle in their stance. A fixed time: the stand's motion has no "done" signal (GaitState
+  // is in step 1 from the accepted STAND on), and robot2 must be at rest before it is watched.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
 
   dds::ContextOptions co;
   co.qos_file = HEXAPOD_DEFAULT_QOS_FILE;
@@ -218,7 +220,7 @@ TEST(MultiRobot, AnOverturnedRobotNeverHoldsTheOtherRobotsControl) {
   }
   ASSERT_TRUE(r2_faulted) << "r2 never reported its overturn\n" << r2.logs();
   ASSERT_EQ(run("hexapod_cmd", "r1", {"stand"}), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // the stand's motion (no "done" signal), then walk
   std::string out;
   ASSERT_EQ(run("hexapod_cmd", "r1", {"walk", "--gait-period", "0.8"}, &out), 0) << out;
   Child monitor1 = monitor("r1");

@@ -194,6 +194,8 @@ TEST_F(WalkLease, TeleopRenewsItsWalkWhileTheMonitorRunsAndAKilledMonitorStopsTh
   TeleopMonitor monitor(argv);
   ASSERT_TRUE(monitor.started());
   // Discovery: the monitor's gait command writer must match the control's reader before `w`.
+  // A fixed 2 s: the match is between two other processes, and the test drains the monitor's
+  // screen without parsing it.
   for (auto end = Clock::now() + std::chrono::seconds(2); Clock::now() < end;) {
     monitor.drain();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

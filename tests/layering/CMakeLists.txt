@@ -18,3 +18,15 @@ add_test(NAME layering_a_dependency_up_the_stack_stops_the_configure
           -DHEXAPOD_ROOT=${PROJECT_SOURCE_DIR})
 set_tests_properties(layering_a_dependency_up_the_stack_stops_the_configure PROPERTIES LABELS "unit;layering"
   PASS_REGULAR_EXPRESSION "hexapod_low \\(src/low\\) links hexapod_high, which is not defined yet")
+
+# The allow-list: an edge in the right order that the layer table lacks stops the configure too.
+add_test(NAME layering_an_edge_the_table_lacks_stops_the_configure
+  COMMAND "${CMAKE_COMMAND}" -S "${CMAKE_CURRENT_SOURCE_DIR}/allowlist" -B "${CMAKE_CURRENT_BINARY_DIR}/allowlist"
+          -DHEXAPOD_ROOT=${PROJECT_SOURCE_DIR})
+set_tests_properties(layering_an_edge_the_table_lacks_stops_the_configure PROPERTIES LABELS "unit;layering"
+  PASS_REGULAR_EXPRESSION "hexapod_high \\(src/high\\) links hexapod_low \\(src/low\\), which the layer")
+
+# README.md's architecture table says what cmake/HexapodLayers.cmake enforces, folder by folder.
+add_test(NAME layering_the_readmes_table_is_the_enforced_one
+  COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/check_readme_table.py" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(layering_the_readmes_table_is_the_enforced_one PROPERTIES LABELS "unit;layering")

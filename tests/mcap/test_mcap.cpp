@@ -23,6 +23,7 @@
 #include "hexapod/mcap/reader.hpp"
 #include "hexapod/mcap/writer.hpp"
 #include "ros2_samples.hpp"
+#include "wait.hpp"
 
 namespace hexapod::mcap {
 // For gtest's test names.
@@ -659,7 +660,7 @@ TEST(McapWriter, AChunkOpenLongerThanTheFlushIntervalReachesTheDisk) {
   sample::string_msg(payload, 0);
   w.write(ch, 0, 1, 1, payload.data(), payload.size());
   EXPECT_EQ(w.stats().chunk_count, 0u);
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  hexapod::test::hold_for(std::chrono::milliseconds(50));  // fixed: the chunk stays open past the 30 ms interval
   w.write(ch, 1, 2, 2, payload.data(), payload.size());
   EXPECT_EQ(w.stats().chunk_count, 1u);
   EXPECT_EQ(w.stats().messages_on_disk, 2u);

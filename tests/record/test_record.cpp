@@ -44,7 +44,7 @@ class Record : public RobotFixture {
     EXPECT_EQ(send_gait(0, 3, 11).value_or(std::make_pair(false, std::string("no verdict"))).first, true);
     EXPECT_EQ(send_gait(1, 3, 12).value_or(std::make_pair(false, std::string("no verdict"))).first, true);
     EXPECT_TRUE(wait_walking());
-    std::this_thread::sleep_for(std::chrono::duration<double>(walk_s));
+    std::this_thread::sleep_for(std::chrono::duration<double>(walk_s));  // fixed: the recording's length, a parameter
     rec.signal(SIGTERM);
     const auto rc = rec.wait(std::chrono::seconds(5));
     EXPECT_EQ(rc.value_or(-1), 0) << rec.stderr_text();

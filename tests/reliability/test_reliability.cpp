@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "robot_fixture.hpp"
+#include "wait.hpp"
 
 namespace hexapod::system_test {
 namespace {
@@ -21,6 +22,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 using nlohmann::json;
+using hexapod::test::wait_until;
 
 double env_or(const char* name, double fallback) {
   const char* v = std::getenv(name);
@@ -131,7 +133,7 @@ TEST_F(Reliability, CommandStormIsAnsweredCommandByCommand) {
   start_control({"--summary", path("ctl.json"), "--controller", "linear-small"});
   ASSERT_EQ(cmd({"stand"}), 0);
   ASSERT_EQ(cmd({"walk"}), 0);
-  std::this_thread::sleep_for(std::chrono::seconds(1));
+  std::this_thread::sleep_for(std::chrono::seconds(1));  // a fixed second of walking before the RSS baseline (no state)
   const long rss_before = rss_kib(control_->pid());
 
   auto args = common_args("hexapod_storm");
@@ -143,7 +145,7 @@ TEST_F(Reliability, CommandStormIsAnsweredCommandByCommand) {
   std::optional<int> storm_rc;
   while (!(storm_rc = storm.wait(milliseconds(0)))) {
     rss.push_back(rss_kib(control_->pid()));
-    std::this_thread::sleep_for(milliseconds(100));
+    std::this_thread::sleep_for(milliseconds(100));  // pacing: an RSS sample every 100 ms
   }
   const double storm_s = std::chrono::duration<double>(Clock::now() - t0).count();
   ASSERT_EQ(*storm_rc, 0) << storm.stderr_text() << storm.stdout_text();
@@ -284,7 +286,12 @@ TEST_F(Reliability, RecorderGetsEveryStabilitySampleOfARun) {
   ASSERT_EQ(cmd({"stand"}), 0);
   ASSERT_EQ(cmd({"walk"}), 0);
   ASSERT_EQ(control_->wait(std::chrono::seconds(20)).value_or(-1), 0) << control_->stderr_text();
-  std::this_thread::sleep_for(milliseconds(500));  // the control service waited for the acknowledgments
+  // The control service waited for the acknowledgments: the recorder has every sample, and writes
+  // (and flushes) a line for each. Wait for the lines of all of them before stopping it.
+  const auto published_at_exit = read_json(path("ctl.json")).value("stability_published", 0ull);
+  EXPECT_TRUE(wait_until([&] { return read_recording(csv).seq.size() >= published_at_exit; }, std::chrono::seconds(10),
+                         milliseconds(50)))
+      << "the recording did not reach the " << published_at_exit << " samples the control published within 10 s";
   ASSERT_EQ(stop(monitor), 0) << monitor.stderr_text();
   const json ctl = read_json(path("ctl.json"));
   const Csv c = read_recording(csv);
@@ -311,7 +318,9 @@ TEST_F(Reliability, RecordingKilledWithSigkillIsCompleteUpToItsLastLine) {
   start_control();
   ASSERT_EQ(cmd({"stand"}), 0);
   ASSERT_EQ(cmd({"walk"}), 0);
-  std::this_thread::sleep_for(std::chrono::seconds(3));
+  // Recording: killed once it has more than 100 lines (the count checked below; ~2 s at 50 Hz).
+  ASSERT_TRUE(wait_until([&] { return read_recording(csv).seq.size() > 100u; }, std::chrono::seconds(10), milliseconds(50)))
+      << "the recorder wrote no more than 100 lines within 10 s of the walk";
   monitor.signal(SIGKILL);
   ASSERT_EQ(monitor.wait(std::chrono::seconds(5)).value_or(-1), 128 + SIGKILL);
   const Csv c = read_recording(csv);

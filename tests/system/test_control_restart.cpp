@@ -10,9 +10,13 @@
 #include <thread>
 
 #include "robot_fixture.hpp"
+#include "wait.hpp"
 
 namespace hexapod::system_test {
 namespace {
+
+using hexapod::test::hold_for;
+using hexapod::test::wait_until;
 
 class ControlRestart : public RobotFixture {
  protected:
@@ -41,14 +45,16 @@ TEST_F(ControlRestart, ANewControlStartingRelaxedDoesNotDropAStandingRobot) {
                                      dds::test::temp_path("gateway.err"));
   start_control();
   ASSERT_EQ(cmd({"stand"}), 0);
-  std::this_thread::sleep_for(milliseconds(2500));  // risen to the standing pose, settled
+  // Risen to the standing pose, settled. Left a fixed time: "settled" (the simulated body at rest)
+  // has no signal of its own, and the reference pose is taken here.
+  std::this_thread::sleep_for(milliseconds(2500));
   const auto standing = positions(states);
   ASSERT_EQ(standing.size(), 18u);
 
   control_->signal(SIGKILL);
   control_->wait(std::chrono::seconds(5));
   start_control();  // relaxed, commanding the standing pose with its gait in RELAX
-  std::this_thread::sleep_for(milliseconds(3000));
+  hold_for(milliseconds(3000));  // fixed: for 3 s the robot must NOT move (checked below)
   const auto after = positions(states);
   // Torque off would let the body fall onto its belly: femurs and tibias move by tenths of a rad.
   EXPECT_LT(max_diff(standing, after), 0.02) << "the robot moved when the control restarted";
@@ -62,11 +68,18 @@ TEST_F(ControlRestart, ANewControlStartingRelaxedDoesNotDropAStandingRobot) {
   EXPECT_TRUE(said) << "no /diagnostics status said why the gateway holds";
   // The new control stands: followed again; RELAX then turns torque off (the body settles).
   ASSERT_EQ(cmd({"stand"}), 0);
-  std::this_thread::sleep_for(milliseconds(1000));
+  hold_for(milliseconds(1000));  // fixed: the new control takes over and the robot must NOT drop meanwhile
   EXPECT_LT(max_diff(standing, positions(states)), 0.05);
   ASSERT_EQ(cmd({"relax"}), 0);
-  std::this_thread::sleep_for(milliseconds(2500));
-  EXPECT_GT(max_diff(standing, positions(states)), 0.05) << "RELAX did not turn torque off";
+  std::vector<double> relaxed;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        relaxed = positions(states);
+        return relaxed.size() == standing.size() && max_diff(standing, relaxed) > 0.05;
+      },
+      std::chrono::seconds(10)))
+      << "RELAX did not turn torque off: the body did not settle away from the standing pose within 10 s";
+  EXPECT_GT(max_diff(standing, relaxed), 0.05) << "RELAX did not turn torque off";
 }
 
 }  // namespace

@@ -294,7 +294,7 @@ void KillStorm::storm(std::size_t rounds) {
   const auto started = Clock::now();
   std::size_t done = 0;
   for (std::size_t r = 0; r < rounds; ++r) {
-    std::this_thread::sleep_for(milliseconds(delay_ms(rng)));
+    std::this_thread::sleep_for(milliseconds(delay_ms(rng)));  // a random moment of the walk: the time is the point
     SCOPED_TRACE("round " + std::to_string(r) + " kills the " + (victims[r] == 'g' ? "gateway" : "control service"));
     if (victims[r] == 'g') {
       hexapod_msgs::msg::GaitState g;

@@ -9,11 +9,15 @@
 #include <nlohmann/json.hpp>
 
 #include "hexapod/core/kinematics.hpp"
+#include "robot.hpp"
 #include "robot_fixture.hpp"
+#include "wait.hpp"
 
 namespace hexapod::system_test {
 namespace {
 
+using hexapod::test::hold_for;
+using hexapod::test::wait_until;
 
 class Loop : public RobotFixture {};
 
@@ -103,6 +107,48 @@ TEST_F(Loop, InvalidCommandsAreRejectedWithReasons) {
   EXPECT_TRUE(verdict(1, 3, 103).first);  // and a good one still works
 }
 
+// A joint command with a goal beyond a joint's limit is refused whole by the real gateway: the
+// robot does not move, and /diagnostics counts the refusal and names the joint.
+TEST_F(Loop, AJointGoalBeyondItsLimitIsRefusedNotClampedIntoMotion) {
+  auto states = ctx_->create_reader<sensor_msgs::msg::JointState>(topics::kJointStates, profiles::kSensorStream.reader);
+  auto diagnostics = ctx_->create_reader<diagnostic_msgs::msg::DiagnosticArray>(topics::kDiagnostics, profiles::kDiagnostics.reader);
+  auto writer = ctx_->create_writer<hexapod_msgs::msg::JointCommand>(topics::kJointCommands, profiles::kCommandStream.writer);
+  start_gateway();
+  ASSERT_TRUE(writer.wait_for_readers(1, std::chrono::seconds(10))) << gateway_->stderr_text();
+  sensor_msgs::msg::JointState js;
+  ASSERT_TRUE(wait_until([&] { return states.take_latest(js) && js.position().size() == kJoints; }, std::chrono::seconds(10)));
+  const std::vector<double> start = js.position();
+  const RobotModel& m = hexapod::test::robot();
+  hexapod_msgs::msg::JointCommand cmd;
+  cmd.position() = start;
+  cmd.position()[4] = m.joint(4).upper + 0.3;  // the other 17 goals where the joints are
+  std::string status;
+  long invalid = 0;
+  double moved = 0.0;
+  const bool counted = wait_until(
+      [&] {
+        cmd.seq(cmd.seq() + 1);
+        writer.write(cmd);
+        if (states.take_latest(js) && js.position().size() == kJoints)
+          for (std::size_t k = 0; k < kJoints; ++k) moved = std::max(moved, std::abs(js.position()[k] - start[k]));
+        diagnostics.take_each([&](const diagnostic_msgs::msg::DiagnosticArray& d) {
+          for (const auto& st : d.status()) {
+            if (st.name() != "hexapod/gateway") continue;
+            for (const auto& kv : st.values()) {
+              if (kv.key() == "invalid_commands") invalid = std::stol(kv.value());
+              if (kv.key() == "last_invalid_command") status = kv.value();
+            }
+          }
+        });
+        return invalid >= 10;
+      },
+      std::chrono::seconds(10), std::chrono::milliseconds(20));
+  ASSERT_TRUE(counted) << "invalid_commands " << invalid << "\n" << gateway_->stderr_text();
+  EXPECT_NE(status.find("goal of " + m.joint(4).name), std::string::npos) << status;
+  EXPECT_NE(status.find("outside its limits"), std::string::npos) << status;
+  EXPECT_LT(moved, 1e-6) << "a joint moved on refused commands";
+}
+
 TEST_F(Loop, KilledGatewayIsReportedWithinTwoDeadlinesAndARestartRecovers) {
   auto gait = ctx_->create_reader<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.reader);
   auto stability = ctx_->create_reader<hexapod_msgs::msg::StabilityState>(topics::kStability, profiles::kState.reader);
@@ -110,7 +156,12 @@ TEST_F(Loop, KilledGatewayIsReportedWithinTwoDeadlinesAndARestartRecovers) {
   start_control();
   ASSERT_EQ(cmd({"stand"}), 0);
   ASSERT_EQ(cmd({"walk"}), 0);
-  std::this_thread::sleep_for(milliseconds(500));
+  {  // The kill lands on a walk: the control computes stability from the gateway's joint states.
+    hexapod_msgs::msg::StabilityState walking;
+    ASSERT_TRUE(wait_until([&] { return stability.take_latest(walking) && walking.phase() >= 2 && walking.phase() <= 4; },
+                           std::chrono::seconds(10)))
+        << "the control never walked on the gateway's joint states";
+  }
   hexapod_msgs::msg::GaitState g;
   while (gait.take_latest(g)) {
   }
@@ -140,12 +191,12 @@ TEST_F(Loop, KilledGatewayIsReportedWithinTwoDeadlinesAndARestartRecovers) {
     std::this_thread::sleep_for(milliseconds(5));
   }
   ASSERT_TRUE(fresh) << "no stability computed from the restarted gateway's joint states";
-  std::this_thread::sleep_for(milliseconds(300));
+  hold_for(milliseconds(300));  // fixed: the gait must NOT resume by itself within it
   ASSERT_TRUE(stability.take_latest(s));
   EXPECT_EQ(s.phase(), 5);
   ASSERT_EQ(cmd({"walk"}), 0);
-  std::this_thread::sleep_for(milliseconds(600));
-  ASSERT_TRUE(stability.take_latest(s));
+  ASSERT_TRUE(wait_until([&] { return stability.take_latest(s) && s.phase() >= 2 && s.phase() <= 4; }, std::chrono::seconds(10)))
+      << "no walking stability within 10 s of the new walk command (phase " << int{s.phase()} << ")";
   EXPECT_GE(s.phase(), 2);
   EXPECT_LE(s.phase(), 4);
   while (gait.take_latest(g)) {
@@ -204,10 +255,16 @@ TEST_F(Loop, KilledControlSendsTheGatewayToItsSafeStateAndARestartRecovers) {
   start_control();  // a new control service takes over (gait state starts relaxed: stand again)
   ASSERT_EQ(cmd({"stand"}), 0);
   ASSERT_EQ(cmd({"walk", "--gait-period", "0.8"}), 0);
-  std::this_thread::sleep_for(milliseconds(600));
-  ASSERT_TRUE(states.take_latest(js));
   double moved = 0.0;
-  for (std::size_t k = 0; k < kJoints; ++k) moved = std::max(moved, std::abs(js.position()[k] - stand[k]));
+  ASSERT_TRUE(wait_until(
+      [&] {
+        if (!states.take_latest(js) || js.position().size() != kJoints) return false;
+        moved = 0.0;
+        for (std::size_t k = 0; k < kJoints; ++k) moved = std::max(moved, std::abs(js.position()[k] - stand[k]));
+        return moved > 0.01;
+      },
+      std::chrono::seconds(10)))
+      << "the legs did not leave the standing pose within 10 s of the new walk command";
   EXPECT_GT(moved, 0.01);  // walking again: the legs left the standing pose
 }
 

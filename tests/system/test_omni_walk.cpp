@@ -51,7 +51,9 @@ class OmniWalk : public RobotFixture {
     Walked w;
     EXPECT_EQ(cmd({"stand"}), 0);
     hexapod_msgs::msg::SimTruth truth;
-    const auto settle = Clock::now() + std::chrono::seconds(3);  // the stand's motion, then the start pose
+    // The stand's motion, then the start pose: a fixed 3 s (the truth reader drained meanwhile),
+    // as "at rest" has no signal of its own and the start pose is the reference of the walk.
+    const auto settle = Clock::now() + std::chrono::seconds(3);
     while (Clock::now() < settle) {
       truth_reader.take_latest(truth);
       std::this_thread::sleep_for(milliseconds(5));
@@ -198,7 +200,7 @@ TEST_F(OmniWalk, CmdVelWalksAndItsSilenceStopsTheRobot) {
   t.angular().z(0.1);
   for (int k = 0; k < 20; ++k) {  // 2 s
     twist.write(t);
-    std::this_thread::sleep_for(milliseconds(100));
+    std::this_thread::sleep_for(milliseconds(100));  // pacing: Twists at 10 Hz, as a teleop node sends them
   }
   hexapod_msgs::msg::GaitState g;
   bool walked = false;

@@ -10,9 +10,12 @@
 #include <thread>
 
 #include "robot_fixture.hpp"
+#include "wait.hpp"
 
 namespace hexapod::system_test {
 namespace {
+
+using hexapod::test::wait_until;
 
 constexpr double kGatewayBoundS = 2.0, kOtherBoundS = 1.0;
 
@@ -37,20 +40,35 @@ class Sigterm : public RobotFixture {
     ASSERT_EQ(cmd({"walk", "--for", "3600"}), 0);
     ASSERT_TRUE(wait_walking());
   }
+  // True once the control's newest GaitState reports a fault (its sensor-fault hold), within 10 s.
+  static bool wait_for_fault(dds::Reader<hexapod_msgs::msg::GaitState>& gait) {
+    hexapod_msgs::msg::GaitState g;
+    return wait_until(
+        [&] {
+          gait.take_latest(g);
+          return g.fault();
+        },
+        std::chrono::seconds(10));
+  }
 };
 
 TEST_F(Sigterm, GatewayWaitingForItsFirstCommand) {
+  auto states = ctx_->create_reader<sensor_msgs::msg::JointState>(topics::kJointStates, profiles::kSensorStream.reader);
   start_gateway();
-  std::this_thread::sleep_for(milliseconds(500));
+  sensor_msgs::msg::JointState js;
+  ASSERT_TRUE(wait_until([&] { return states.take_latest(js); }, std::chrono::seconds(10)))
+      << "the gateway published no joint state within 10 s (its loop never ran)\n" << gateway_->stderr_text();
   stop(*gateway_, kGatewayBoundS, 0, "gateway waiting");
 }
 
 TEST_F(Sigterm, GatewayWalkingThenControlInItsSensorFaultHold) {
+  auto gait = ctx_->create_reader<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.reader);
   start_gateway();
   start_control();
   walk();
   stop(*gateway_, kGatewayBoundS, 0, "gateway walking");
-  std::this_thread::sleep_for(milliseconds(300));  // control: joint states missing, stance held
+  ASSERT_TRUE(wait_for_fault(gait)) << "control: no fault hold within 10 s of its gateway's exit\n"
+                                    << control_->stderr_text();  // joint states missing, stance held
   stop(*control_, kOtherBoundS, 0, "control in fault hold");
 }
 
@@ -59,6 +77,8 @@ TEST_F(Sigterm, GatewayInItsSafeStateWithTheControlFrozen) {
   start_control();
   walk();
   control_->signal(SIGSTOP);  // matched but silent: hold, then the safe state after 0.5 s
+  // A fixed time on purpose: 0.3 s into the safe move. The mode change reaches /diagnostics only
+  // within its 1 s period, so waiting on that would send SIGTERM at another point of the move.
   std::this_thread::sleep_for(milliseconds(800));
   stop(*gateway_, kGatewayBoundS, 0, "gateway safe, control frozen");
   control_->signal(SIGCONT);
@@ -66,11 +86,13 @@ TEST_F(Sigterm, GatewayInItsSafeStateWithTheControlFrozen) {
 }
 
 TEST_F(Sigterm, ControlWithItsGatewayFrozen) {
+  auto gait = ctx_->create_reader<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.reader);
   start_gateway();
   start_control();
   walk();
   gateway_->signal(SIGSTOP);
-  std::this_thread::sleep_for(milliseconds(300));
+  ASSERT_TRUE(wait_for_fault(gait)) << "control: no fault hold within 10 s of its gateway freezing\n"
+                                    << control_->stderr_text();  // it noticed the frozen gateway
   stop(*control_, kOtherBoundS, 0, "control, gateway frozen");
   gateway_->signal(SIGCONT);
   stop(*gateway_, kGatewayBoundS, 0, "gateway after its control left");
@@ -81,6 +103,8 @@ TEST_F(Sigterm, LockstepGatewayWaitingForAnAnswerAndLockstepControl) {
   start_control({"--lockstep"});
   walk();
   control_->signal(SIGSTOP);  // the gateway waits for the answer, sending the state again
+  // Not observed (the resends are best effort and counted only in the gateway's summary): 300 ms
+  // is three of its 0.1 s resend periods.
   std::this_thread::sleep_for(milliseconds(300));
   stop(*gateway_, kGatewayBoundS, 0, "lockstep gateway waiting");
   control_->signal(SIGCONT);
@@ -88,8 +112,11 @@ TEST_F(Sigterm, LockstepGatewayWaitingForAnAnswerAndLockstepControl) {
 }
 
 TEST_F(Sigterm, ControlWithoutAGateway) {
+  auto gait = ctx_->create_reader<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.reader);
   start_control();
-  std::this_thread::sleep_for(milliseconds(500));
+  hexapod_msgs::msg::GaitState g;
+  ASSERT_TRUE(wait_until([&] { return gait.take_latest(g); }, std::chrono::seconds(10)))
+      << "the control published no GaitState within 10 s (its loop never ran)\n" << control_->stderr_text();
   stop(*control_, kOtherBoundS, 0, "control alone");
 }
 
@@ -99,6 +126,8 @@ TEST_F(Sigterm, MonitorAndACommandWaitingForAControlService) {
   auto argv = common_args("hexapod_cmd");
   argv.insert(argv.begin() + 1, {"stand", "--timeout", "30"});
   Child waiting(argv, dds::test::temp_path("cmd.err"), dds::test::temp_path("cmd.out"));
+  // Start-up of both, not observed: a reader or writer of the test's own would be the control
+  // service hexapod_cmd waits for (and the one the monitor counts).
   std::this_thread::sleep_for(milliseconds(800));
   stop(monitor, kOtherBoundS, 0, "monitor");
   stop(waiting, kOtherBoundS, 130, "hexapod_cmd waiting");  // interrupted: 130, participant deleted
@@ -111,7 +140,9 @@ TEST_F(Sigterm, ExperimentRunnerMidRun) {
   Child runner({bin("hexapod_experiment"), "--out", out, "--no-render", "--no-plots", "--engine", "dds", "--slopes", "26",
                 "--controllers", "fuzzy", "--duration", "600", "--domain", std::to_string(domain_)},
                dds::test::temp_path("experiment.err"), dds::test::temp_path("experiment.out"));
-  std::this_thread::sleep_for(milliseconds(2500));  // discovery done, walking in lockstep
+  // Discovery done, walking in lockstep. Not observed: the runner starts its services itself and
+  // reports nothing before its run ends; a reader of the test's would join the run on its domain.
+  std::this_thread::sleep_for(milliseconds(2500));
   stop(runner, kGatewayBoundS + kOtherBoundS, 130, "hexapod_experiment");
   std::system(("rm -rf '" + out + "'").c_str());
 }

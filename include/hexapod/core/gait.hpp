@@ -42,6 +42,12 @@ enum class GaitCommandType : std::uint8_t { kStand = 0, kWalk = 1, kStop = 2, kR
 enum class SupportSet : std::uint8_t { kAll = 0, kSetA = 1, kSetB = 2, kNone = 3, kByLeg = 4 };  // kByLeg: see supporting_legs()
 
 const char* to_string(GaitPhase p);
+// A walking phase: the tripod's STEP_2..STEP_4, ripple's and wave's STEP_IN..STEP_OUT.
+constexpr bool is_walking(GaitPhase p) {
+  return (p >= GaitPhase::kStep2 && p <= GaitPhase::kStep4) || (p >= GaitPhase::kStepIn && p <= GaitPhase::kStepOut);
+}
+// GaitState.phase and StabilityState.phase carry the enum's value (idl/hexapod_msgs/msg/GaitState.idl).
+constexpr bool is_walking(std::uint8_t wire) { return is_walking(static_cast<GaitPhase>(wire)); }
 const char* to_string(GaitCommandType c);
 
 // Body velocity in base_link (REP-103: x forward, y left, z up): m/s, m/s, rad/s.

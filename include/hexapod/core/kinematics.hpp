@@ -47,4 +47,8 @@ inline LegAngles leg_angles(const JointVector& q, std::size_t leg) {
   return {q[leg * kJointsPerLeg], q[leg * kJointsPerLeg + 1], q[leg * kJointsPerLeg + 2]};
 }
 
+// Roll (about X, the paper's gamma) and pitch (about Y, beta) of an orientation quaternion w, x,
+// y, z, in degrees. False, and nothing written, for a quaternion not finite or far from unit.
+bool roll_pitch_deg(double w, double x, double y, double z, double& roll, double& pitch);
+
 }  // namespace hexapod

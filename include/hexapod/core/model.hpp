@@ -60,8 +60,9 @@ struct CompensationTarget {
 //               through the inverse kinematics of every leg: the COG moves 1:1 with b.
 enum class CompensationMode { kLegAngles, kBodyShift };
 
-// How Eqs. 13-14 give theta_c (posture.hpp): the angle itself (the paper's) or its rate.
-enum class PostureLaw : std::uint8_t { kIntegrating = 0, kPositional = 1 };
+// How Eqs. 13-14 give theta_c (posture.hpp): the angle itself (the paper's), its rate, or its
+// step per control tick (the other literal reading of the paper).
+enum class PostureLaw : std::uint8_t { kIntegrating = 0, kPositional = 1, kIncremental = 2 };
 
 struct CompensationSpec {
   CompensationMode mode = CompensationMode::kBodyShift;

@@ -6,6 +6,8 @@
 //                theta_c = delta_theta. Proportional only: a steady error remains.
 //   kIntegrating delta_theta is a rate in deg/s integrated into theta_c, so the loop keeps
 //                adjusting until the COG reaches the ideal COG (the guard of Fig. 20).
+//   kIncremental delta_theta is the step of theta_c per control tick, in deg: the integrating
+//                law with its gains times 1/period (50x at 20 ms), the paper read literally.
 #pragma once
 
 #include <cstdint>

@@ -23,7 +23,7 @@
 #include "hexapod/dynamixel/serial_port.hpp"
 #include "hexapod/hw/hardware.hpp"
 #include "hexapod/protocol/packet_parser.hpp"
-#include "hexapod/protocol/wit.hpp"
+#include "hexapod/dynamixel/imu_tracker.hpp"
 #include "hexapod/servo/config.hpp"
 #include "hexapod/servo/units.hpp"
 

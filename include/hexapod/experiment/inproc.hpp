@@ -1,7 +1,9 @@
-// One run of the experiment in a single process: the same ControlCore, last-line SafetyFilter and
-// MuJoCo SimBackend (lockstep) that hexapod_control and hexapod_gateway --backend sim --lockstep
-// run, composed in the order of the gateway's lockstep loop (state -> tick -> safety -> write ->
-// one period of physics), without the DDS transport between them. The study's modes
+// One run of the experiment in a single process: the same policy (supervisor/: the control's
+// ControlSupervisor around ControlCore, the gateway's GatewayCore with its watchdog, safety filter
+// and fault latch) and MuJoCo SimBackend (lockstep) that hexapod_control and hexapod_gateway
+// --backend sim --lockstep run, composed in the order of the gateway's lockstep loop (state ->
+// supervisor tick -> gateway cycle: safety, write, one period of physics), without the DDS
+// transport between them. The study's modes
 // (--max-slope, --gain-sweep, --seeds) run hundreds of runs; process start-up and discovery would
 // cost more than the physics. tests/experiment checks it against the DDS path.
 #pragma once
@@ -33,7 +35,9 @@ struct InprocSpec {
   std::string controller_label;   // as reported (e.g. "linear-small", "linear x4")
   PostureOptions posture;         // law (law_override) and custom gains
   std::uint64_t seed = 1;         // IMU noise and the standing time before WALK
-  double duration_s = 20.0;       // simulated
+  double duration_s = 20.0;       // simulated; with a task, its time limit
+  double task_m = 0.0;            // > 0: the fixed task, walk this far along the heading; the run
+                                  // ends when it is done or failed (overturn, a hold of the gait)
   double period_s = 0.02;
   double bus_latency_s = -1.0;    // < 0: one period, as the gateway's sim backend
   servo::ServoControl servo_control;  // robot.yaml's servo_control (the gateway's, with its flags)

@@ -64,6 +64,12 @@ struct RunSummary {
   double distance_per_min_m = kNaN;
   double step2_wait_s = 0.0;      // time spent in step 2 waiting for the guard of Fig. 20
   std::uint32_t cycles = 0;
+  // Time walking with the COM outside the feet in contact (true margin < 0, or fewer than 3 feet
+  // down: no polygon holds it), and that per metre walked along the heading (NaN under 1 cm).
+  double outside_s = 0.0, outside_s_per_m = kNaN;
+  // The fixed task (task_m > 0): walk task_m along the heading; task_time_s from the first walking
+  // row to the row that reached it, NaN when it was not reached.
+  double task_m = 0.0, task_time_s = kNaN;
   // Completeness of the recording (best-effort topics may drop a sample under load).
   std::size_t rows = 0, rows_missing_imu = 0, rows_missing_truth = 0;
 };
@@ -77,8 +83,9 @@ void assign_times(std::vector<Row>& rows);
 
 // The margin window is the walking cycles after the start-up transient: rows in a walking phase
 // once the first gait cycle is complete (cycle >= 1), up to the period the overturn latched.
+// task_m > 0: also the time to walk that far (RunSummary::task_time_s).
 RunSummary summarize(const std::vector<Row>& rows, double slope_deg, const std::string& controller,
-                     std::uint32_t final_cycles, const std::string& overturn_cause);
+                     std::uint32_t final_cycles, const std::string& overturn_cause, double task_m = 0.0);
 
 // The per-run CSV (header line, one line per row with a StabilityState, ordered by time).
 void write_run_csv(std::ostream& out, const std::vector<Row>& rows, const RobotModel& model);

@@ -41,6 +41,9 @@ struct RunConfig {
   std::string posture_law;     // hexapod_control --posture-law; empty: the robot description's
   std::vector<std::string> gateway_args;  // more hexapod_gateway options (servo control-table overrides)
   bool mcap = false;           // also record every topic of each run with hexapod_record (<stem>.mcap)
+  bool randomised = false;     // hexapod_gateway --world randomised: the world of `seed` (sim/world_draw.hpp)
+  std::string world_ranges;    // its ranges; empty: config/world_ranges.yaml
+  double task_m = 0.0;         // > 0: the summary's fixed task (RunSummary::task_time_s)
 };
 
 enum class RunStatus { kOk, kFailed, kTimedOut, kCancelled };

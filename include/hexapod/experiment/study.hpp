@@ -43,7 +43,8 @@ struct StudyConfig {
   std::string out_dir;
   std::vector<std::uint64_t> seeds{1};
   int jobs = 2;
-  double duration_s = 16.0;
+  double duration_s = 16.0;        // simulated per run; with a task, its time limit
+  double task_m = 0.0;             // > 0: climbed means the fixed task done (task_done), not the cycles rule
   double period_s = 0.02;
   double bus_latency_s = -1.0;
   servo::ServoControl servo_control;
@@ -69,6 +70,9 @@ struct RunRecord {
   double wall_s = 0.0;
 };
 
+// The fixed task: walked RunSummary::task_m along the heading within the time limit, without an
+// overturn or a hold of the gait.
+bool task_done(const RunSummary& s);
 // advance: metres the gait's walk moves the body per cycle (advance_of).
 bool climbed(const RunSummary& s, std::uint32_t min_cycles, double min_progress, double advance);
 

@@ -11,6 +11,7 @@
 
 #include "hexapod/core/model.hpp"
 #include "hexapod/core/posture.hpp"
+#include "hexapod/service/fuzzy_schedule.hpp"  // what control_main loads the rule base with
 #include "hexapod/service/options.hpp"
 
 namespace hexapod::service {
@@ -39,8 +40,5 @@ class ControlService {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-// The fuzzy gain schedule of config/fuzzy_pd.fll behind the core's GainSchedule interface.
-std::unique_ptr<GainSchedule> load_fuzzy_schedule(const std::string& fll_path);
 
 }  // namespace hexapod::service

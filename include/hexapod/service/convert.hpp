@@ -9,6 +9,7 @@
 #include "diagnostic_msgs/msg/DiagnosticArray.h"
 #include "hexapod/core/control_core.hpp"
 #include "hexapod/hw/hardware.hpp"
+#include "hexapod/supervisor/control_supervisor.hpp"
 #include "hexapod_msgs/msg/GaitCommand.h"
 #include "hexapod_msgs/msg/GaitState.h"
 #include "hexapod_msgs/msg/JointCommand.h"
@@ -31,18 +32,10 @@ std::string decode_imu(const sensor_msgs::msg::Imu& msg, double& gamma, double& 
 
 void fill_stability(const Stability& s, const builtin_interfaces::msg::Time& stamp, hexapod_msgs::msg::StabilityState& msg);
 
-// WALK leases (GaitCommand.lease_duration), s: 0 on the wire means kDefaultWalkLease.
-inline constexpr double kDefaultWalkLease = 60.0;
-inline constexpr double kMaxWalkLease = 3600.0;
-// cmd_vel: a Twist walks for this long (s, robot clock) unless another renews it.
-inline constexpr double kCmdVelTimeout = 0.5;
-
-struct GaitRequest {
-  GaitCommandType type = GaitCommandType::kStand;
-  GaitParams params;
-  ControllerMode controller = ControllerMode::kNone;
-  double lease = kDefaultWalkLease;  // WALK: s, the wire's 0 resolved to kDefaultWalkLease
-};
+using supervisor::GaitRequest;  // and the lease constants (supervisor/control_supervisor.hpp)
+using supervisor::kCmdVelTimeout;
+using supervisor::kDefaultWalkLease;
+using supervisor::kMaxWalkLease;
 // Empty string when the command's enums and numbers are valid (the gait checks the workspace).
 std::string decode_gait_command(const hexapod_msgs::msg::GaitCommand& msg, GaitRequest& out, Refusal* kind = nullptr);
 

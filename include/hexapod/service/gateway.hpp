@@ -1,7 +1,8 @@
 // The hardware gateway service: reads the robot (any HardwareInterface), publishes joint states,
 // IMU and diagnostics, and executes joint commands through the last-line safety filter.
 //
-// The policy (command watchdog, fault latch, safe state) is GatewayCore (gateway_core.hpp).
+// The policy (command watchdog, fault latch, safe state, its status) is GatewayCore
+// (supervisor/gateway_core.hpp).
 // SIGINT/SIGTERM: SAFE first (up to 1 s), then the backend's stop().
 #pragma once
 
@@ -12,7 +13,6 @@
 
 #include "hexapod/hw/hardware.hpp"
 #include "hexapod/core/model.hpp"
-#include "hexapod/service/gateway_core.hpp"
 #include "hexapod/service/options.hpp"
 #include "hexapod_msgs/msg/SimTruth.h"
 

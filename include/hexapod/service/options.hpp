@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "hexapod/dds/context.hpp"
+#include "hexapod/supervisor/sensor_watch.hpp"
 
 namespace hexapod::service {
 
@@ -23,13 +24,15 @@ inline constexpr int kExitTimeout = 4;
 inline constexpr int kExitUsage = 64;
 inline constexpr int kExitInterrupted = 130;  // SIGINT/SIGTERM before the work was done
 }  // namespace exit_codes
-using namespace exit_codes;
+using exit_codes::kExitConfig;  // the services' own code says them unqualified
+using exit_codes::kExitFailure;
+using exit_codes::kExitHardware;
+using exit_codes::kExitInterrupted;
+using exit_codes::kExitOk;
+using exit_codes::kExitTimeout;
+using exit_codes::kExitUsage;
 
-// The services' watchdogs: a stream counts as missing after 3.5 periods without a sample, once 3
-// samples in a row have not come. Two lost ones make a gap of 3 periods, which jitter stretches
-// past 3.0: the half period keeps a lossy link's pairs of losses from stopping the robot
-// (tests/interop/test_lossy_network.cpp). In periods.
-inline constexpr double kMissedPeriods = 3.5;
+using supervisor::kMissedPeriods;  // the services' watchdogs (supervisor/sensor_watch.hpp)
 
 struct CommonOptions {
   std::string ros_namespace = "hexapod";

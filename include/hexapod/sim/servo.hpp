@@ -1,4 +1,4 @@
-// Emulation of the Dynamixel RX-28/RX-64 position servos (STYLE.md item 5): what the simulated
+// Emulation of the Dynamixel RX-28/RX-64 position servos (docs/servo-model.md): what the simulated
 // robot executes is what a real servo would do with the same goal and control table.
 //   - goal and present position are 10-bit units over 300 deg (hexapod/servo/units.hpp),
 //     through the joint's direction and zero offset; goals beyond the joint limits are clamped

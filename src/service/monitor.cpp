@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 
+#include "hexapod/core/kinematics.hpp"
 #include "hexapod/core/units.hpp"
 #include "hexapod/service/monitor.hpp"
 
@@ -25,11 +26,8 @@ const char* controller_name(std::uint8_t c) {
 }
 
 void imu_roll_pitch_deg(const sensor_msgs::msg::Imu& imu, double& roll, double& pitch) {
-  const Eigen::Quaterniond q(imu.orientation().w(), imu.orientation().x(), imu.orientation().y(), imu.orientation().z());
-  if (!q.coeffs().allFinite() || q.norm() < 0.5) return;
-  const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
-  roll = rad_to_deg(std::atan2(R(2, 1), R(2, 2)));
-  pitch = -rad_to_deg(std::asin(std::clamp(R(2, 0), -1.0, 1.0)));
+  const auto& o = imu.orientation();
+  roll_pitch_deg(o.w(), o.x(), o.y(), o.z(), roll, pitch);
 }
 
 void MonitorState::update_rates(double now_s) {

@@ -1,8 +1,6 @@
-#include "hexapod/service/control_policy.hpp"
+#include "hexapod/supervisor/sensor_watch.hpp"
 
-#include "hexapod/service/options.hpp"
-
-namespace hexapod::service {
+namespace hexapod::supervisor {
 
 const char* to_string(SensorFault f) {
   switch (f) {
@@ -49,4 +47,4 @@ Refusal admission(GaitCommandType type, bool hardware_fault, SensorFault sensors
   return Refusal::kNone;
 }
 
-}  // namespace hexapod::service
+}  // namespace hexapod::supervisor

@@ -8,7 +8,6 @@
 #include <CLI/CLI.hpp>
 
 #include "hexapod/servo/config.hpp"
-#include "hexapod/sim/sim_backend.hpp"
 
 namespace hexapod::service {
 
@@ -21,8 +20,8 @@ struct ServoControlFlags {
 };
 
 // Adds --compliance-margin --compliance-slope --punch --torque-limit --backlash-deg, and
-// --bus-latency-ms (into sim.bus_latency, s).
-void add_servo_control_options(CLI::App& app, ServoControlFlags& flags, sim::SimOptions& sim);
+// --bus-latency-ms (into bus_latency, s: the simulator's SimOptions::bus_latency).
+void add_servo_control_options(CLI::App& app, ServoControlFlags& flags, double& bus_latency);
 // robot.yaml's servo_control with the flags applied. Throws servo::ConfigError.
 servo::ServoControl servo_control(const std::string& robot_file, const ServoControlFlags& flags);
 

@@ -7,6 +7,8 @@
 #include "hexapod/service/command_writers.hpp"
 #include "hexapod/service/convert.hpp"
 #include "hexapod/service/monitor.hpp"
+#include "hexapod/core/kinematics.hpp"
+#include "robot.hpp"
 
 namespace hexapod::service {
 namespace {
@@ -99,6 +101,30 @@ TEST(GaitCommandLease, NegativeNonFiniteAndTooLongLeasesAreRefused) {
   GaitRequest r;
   for (double bad : {-1.0, kMaxWalkLease + 1.0, std::numeric_limits<double>::infinity(), std::nan("")})
     EXPECT_NE(decode_gait_command(walk(bad), r).find("lease_duration"), std::string::npos) << bad;
+}
+
+// A goal beyond a joint's limit is refused whole, naming the joint, not clamped into motion; a goal
+// at the limit itself passes. Joint states beyond a limit (a measurement) are not refused.
+TEST(JointCommands, AGoalBeyondAJointLimitIsRefusedNotClamped) {
+  const RobotModel& m = hexapod::test::robot();
+  hexapod_msgs::msg::JointCommand cmd;
+  JointVector stand{}, q{};
+  standing_pose(m, stand);
+  cmd.position().assign(stand.begin(), stand.end());
+  EXPECT_EQ(decode_joint_command(cmd, m, q), "");
+  cmd.position()[4] = m.joint(4).upper;
+  EXPECT_EQ(decode_joint_command(cmd, m, q), "");
+  cmd.position()[4] = m.joint(4).upper + 0.01;
+  const std::string why = decode_joint_command(cmd, m, q);
+  EXPECT_NE(why.find("goal of " + m.joint(4).name), std::string::npos) << why;
+  EXPECT_NE(why.find("outside its limits"), std::string::npos) << why;
+  cmd.position()[4] = -1e9;
+  EXPECT_NE(decode_joint_command(cmd, m, q), "");
+  sensor_msgs::msg::JointState js;
+  init_joint_state(m, js);
+  js.position().assign(stand.begin(), stand.end());
+  js.position()[4] = m.joint(4).upper + 0.01;
+  EXPECT_EQ(decode_joint_state(js, m, q), "");
 }
 
 TEST(DiagnosticNames, TheNodeCarriesTheNamespaceAndItemsFollowRosNodeColonItem) {

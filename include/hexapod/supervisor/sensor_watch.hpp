@@ -1,5 +1,5 @@
-// The control service's fault handling without DDS: when missing sensor data is a fault, and
-// which gait commands a fault refuses. The DDS service (control.cpp) feeds it; tests/service
+// The control's fault handling without DDS: when missing sensor data is a fault, and which gait
+// commands a fault refuses. ControlSupervisor (control_supervisor.hpp) runs it; tests/supervisor
 // drives it with times and stamps.
 #pragma once
 
@@ -7,7 +7,13 @@
 
 #include "hexapod/core/gait.hpp"
 
-namespace hexapod::service {
+namespace hexapod::supervisor {
+
+// The services' watchdogs: a stream counts as missing after 3.5 periods without a sample, once 3
+// samples in a row have not come. Two lost ones make a gap of 3 periods, which jitter stretches
+// past 3.0: the half period keeps a lossy link's pairs of losses from stopping the robot
+// (tests/interop/test_lossy_network.cpp). In periods.
+inline constexpr double kMissedPeriods = 3.5;
 
 enum class SensorFault : std::uint8_t { kNone, kJointStates, kImu };
 const char* to_string(SensorFault f);  // "joint states missed their deadline", ...
@@ -37,4 +43,4 @@ class SensorWatch {
 // always pass. Refusal::kNone: admitted (the gait then checks the command itself).
 Refusal admission(GaitCommandType type, bool hardware_fault, SensorFault sensors);
 
-}  // namespace hexapod::service
+}  // namespace hexapod::supervisor

@@ -1,12 +1,12 @@
-#include "hexapod/service/gateway_core.hpp"
+#include "hexapod/supervisor/gateway_core.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "hexapod/core/kinematics.hpp"
-#include "hexapod/service/options.hpp"
+#include "hexapod/supervisor/sensor_watch.hpp"
 
-namespace hexapod::service {
+namespace hexapod::supervisor {
 
 const char* to_string(CommandMode m) {
   switch (m) {
@@ -145,4 +145,41 @@ bool GatewayCore::step_to_stand(double backend_time, hw::RobotState& state) {
   return err < 1e-3;
 }
 
-}  // namespace hexapod::service
+void GaitStateWatch::see(GatewayCore& core, const Writer& writer, bool relaxed, std::uint32_t last_command_id,
+                         bool accepted) {
+  const bool new_writer = seen_ && writer != writer_;
+  const bool verdict = last_command_id != 0 && (new_writer || last_command_id != last_command_);
+  core.gait(!relaxed, new_writer, relaxed && verdict && accepted);
+  writer_ = writer;
+  seen_ = true;
+  last_command_ = last_command_id;
+}
+
+GatewayHealth gateway_health(const GatewayCore& core, const std::string& fault_text, hw::HwResult last_read,
+                             bool second_writer, const std::string& writers, const std::string& insecure_warning) {
+  GatewayHealth g;
+  g.level = core.mode() == CommandMode::kActive ? hw::DiagLevel::kOk : hw::DiagLevel::kWarn;
+  g.message = std::string("joint commands: ") + to_string(core.mode());
+  if (!insecure_warning.empty()) g.message += "; " + insecure_warning;
+  if (core.new_control_hold()) {
+    g.level = std::max(g.level, hw::DiagLevel::kWarn);
+    g.message = std::string(to_string(HoldReason::kNewControl)) + "; " + g.message;
+  }
+  if (core.faulted()) {  // ERROR means the gait must stop: the control service holds on it
+    g.level = hw::DiagLevel::kError;
+    g.message = "hardware fault, holding the last safe goal: " + fault_text + "; " + g.message;
+  } else if (last_read == hw::HwResult::kClosed) {
+    g.level = hw::DiagLevel::kError;
+    g.message += "; backend: closed";
+  } else if (last_read != hw::HwResult::kOk) {  // a timeout or a corrupt reply: counted, not a reason to stop
+    g.level = hw::DiagLevel::kWarn;
+    g.message += std::string("; backend: ") + hw::to_string(last_read);
+  }
+  if (second_writer) {  // ERROR: the control services hold on it
+    g.level = hw::DiagLevel::kError;
+    g.message = "second joint-command writer, holding the last safe goal: " + writers + "; " + g.message;
+  }
+  return g;
+}
+
+}  // namespace hexapod::supervisor

@@ -1,8 +1,8 @@
-#include "hexapod/sim/servo_options.hpp"
+#include "hexapod/service/servo_options.hpp"
 
 namespace hexapod::service {
 
-void add_servo_control_options(CLI::App& app, ServoControlFlags& f, sim::SimOptions& sim) {
+void add_servo_control_options(CLI::App& app, ServoControlFlags& f, double& bus_latency) {
   const char* group = "Servos (override robot.yaml servo_control, both types)";
   app.add_option("--compliance-margin", f.compliance_margin, "CW and CCW Compliance Margin (26-27), position units (manual default 1)")
       ->check(CLI::Range(0, 254))->group(group);
@@ -13,7 +13,7 @@ void add_servo_control_options(CLI::App& app, ServoControlFlags& f, sim::SimOpti
       ->check(CLI::Range(0, 1023))->group(group);
   app.add_option("--backlash-deg", f.backlash_deg, "sim: gear backlash, deg (chosen default 0.33)")->check(CLI::Range(0.0, 10.0))->group(group);
   app.add_option_function<double>(
-         "--bus-latency-ms", [&sim](double ms) { sim.bus_latency = 1e-3 * ms; },
+         "--bus-latency-ms", [&bus_latency](double ms) { bus_latency = 1e-3 * ms; },
          "sim: time from a command to the servos, ms (default: one loop period)")
       ->check(CLI::Range(0.0, 1000.0))->group(group);
 }

@@ -1,7 +1,8 @@
 // The gateway's last-line policy without DDS, one cycle at a time, in the manner of ros2_control's
 // read/update/write: what the servos get from the joint commands taken, the hardware's results,
-// the control service's gait and the command writers. The DDS service (gateway.cpp) is a shell
-// that feeds it; tests/service drives it with a fault-injecting HardwareInterface.
+// the control service's gait and the command writers. The DDS service (service/gateway.cpp) is a
+// shell that feeds it, the study's in-process loop (experiment/inproc.cpp) another;
+// tests/supervisor drives it with a fault-injecting HardwareInterface.
 //
 // Command watchdog (docs/topics-and-qos.md, "Deadlines and faults"):
 //   before the first valid command     -> WAITING: no motion; hold_at_start false: torque off;
@@ -16,13 +17,15 @@
 // reporting RELAX while torque is on (a restart) holds the last goal until it stands.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <string>
 
 #include "hexapod/hw/hardware.hpp"
 #include "hexapod/core/model.hpp"
 #include "hexapod/hw/safety.hpp"
 
-namespace hexapod::service {
+namespace hexapod::supervisor {
 
 enum class CommandMode : std::uint8_t { kWaiting, kActive, kHold, kSafe };
 const char* to_string(CommandMode m);
@@ -106,4 +109,28 @@ class GatewayCore {
   std::size_t unknown_joints_ = 0;
 };
 
-}  // namespace hexapod::service
+// The control service's GaitState as the gateway takes it (follow_gait): feeds GatewayCore::gait()
+// with what the sample means. A new writer is a restarted control; a verdict is a newly accepted
+// or refused command (a new id, or any id from a new writer).
+class GaitStateWatch {
+ public:
+  using Writer = std::array<std::uint8_t, 16>;  // the sample's publication handle
+  void see(GatewayCore& core, const Writer& writer, bool relaxed, std::uint32_t last_command_id, bool accepted);
+
+ private:
+  bool seen_ = false;
+  Writer writer_{};
+  std::uint32_t last_command_ = 0;
+};
+
+// The gateway's own status on /diagnostics: its level is a contract, since the control service
+// holds its gait on ERROR (a hardware fault, the backend closed, a second joint-command writer);
+// WARN while commands are not followed or a backend cycle failed.
+struct GatewayHealth {
+  hw::DiagLevel level = hw::DiagLevel::kOk;
+  std::string message;
+};
+GatewayHealth gateway_health(const GatewayCore& core, const std::string& fault_text, hw::HwResult last_read,
+                             bool second_writer, const std::string& writers, const std::string& insecure_warning);
+
+}  // namespace hexapod::supervisor

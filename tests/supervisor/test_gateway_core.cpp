@@ -8,10 +8,10 @@
 #include "faulty_hardware.hpp"
 #include "hexapod/core/kinematics.hpp"
 #include "hexapod/hw/loopback.hpp"
-#include "hexapod/service/gateway_core.hpp"
+#include "hexapod/supervisor/gateway_core.hpp"
 #include "robot.hpp"
 
-namespace hexapod::service {
+namespace hexapod::supervisor {
 namespace {
 
 using hw::HwResult;
@@ -270,4 +270,4 @@ TEST_F(NoGait, ShutdownStepsToTheStandingPoseRateLimited) {
 }
 
 }  // namespace
-}  // namespace hexapod::service
+}  // namespace hexapod::supervisor

@@ -9,7 +9,7 @@
 
 #include "hexapod/hw/hardware.hpp"
 
-namespace hexapod::service::test {
+namespace hexapod::supervisor::test {
 
 class FaultyHardware : public hw::HardwareInterface {
  public:
@@ -50,4 +50,4 @@ class FaultyHardware : public hw::HardwareInterface {
   std::size_t reads_ = 0;
 };
 
-}  // namespace hexapod::service::test
+}  // namespace hexapod::supervisor::test

@@ -1,0 +1,145 @@
+#include "hexapod/supervisor/control_supervisor.hpp"
+
+#include <spdlog/spdlog.h>
+
+namespace hexapod::supervisor {
+
+ControlSupervisor::ControlSupervisor(const RobotModel& model, ControllerMode controller, const GainSchedule* fuzzy,
+                                     PostureOptions posture, SupervisorOptions options)
+    : model_(model), core_(model, controller, fuzzy, posture), o_(options),
+      sensors_(options.period, options.lockstep, options.lockstep_timeout) {}
+
+void ControlSupervisor::imu(double now, double stamp, double gamma, double beta) {
+  gamma_ = gamma;
+  beta_ = beta;
+  sensors_.imu(now, stamp);
+}
+
+ControlSupervisor::Answer ControlSupervisor::joint_state(double now, std::int64_t stamp_ns, const JointVector& q,
+                                                         JointVector& goal, Stability& s) {
+  sensors_.joint_state(now, 1e-9 * static_cast<double>(stamp_ns));
+  if (stamp_ns == last_stamp_ns_) {
+    ++repeated_;
+    return Answer::kRepeated;
+  }
+  double dt = last_stamp_ns_ < 0 ? o_.period : 1e-9 * static_cast<double>(stamp_ns - last_stamp_ns_);
+  if (!(dt > 0.0) || dt > 10.0 * o_.period) dt = o_.period;  // clock jump or restart of the gateway
+  last_stamp_ns_ = stamp_ns;
+  if (sensors_.stale_imu(now)) watch_sensors(now);
+  robot_time_ += dt;
+  if (lease_end_ >= 0.0 && robot_time_ >= lease_end_) {  // an expired WALK: STOP at the next safe phase
+    lease_end_ = -1.0;
+    ++leases_expired_;
+    core_.command(GaitCommandType::kStop, core_.gait().params());
+    spdlog::info("control: walk lease ran out: stopping at the next safe phase");
+  }
+  core_.tick(q, gamma_, beta_, dt, goal, s, sensors_.have_imu());  // no attitude yet: stance held
+  ++ticks_;
+  return Answer::kTicked;
+}
+
+std::string ControlSupervisor::apply(const GaitRequest& req, Refusal& kind) {
+  kind = admission(req.type, hw_fault_, sensor_fault_);
+  if (kind == Refusal::kHardwareFault) return "hardware fault: " + hw_fault_reason_;
+  if (kind == Refusal::kSensorMissing) return std::string("sensor data missing: ") + to_string(sensor_fault_);
+  const ControllerMode previous = core_.posture().mode();
+  core_.set_controller(req.controller);
+  const CommandResult r = core_.command(req.type, req.params);
+  if (!r.accepted) {
+    core_.set_controller(previous);
+    kind = r.refusal;
+    return r.why();
+  }
+  lease_end_ = req.type == GaitCommandType::kWalk ? robot_time_ + req.lease : -1.0;
+  return {};
+}
+
+std::string ControlSupervisor::command(std::uint32_t id, const GaitRequest& req, const std::string& decode_error,
+                                       Refusal& kind) {
+  std::string why = decode_error;
+  if (why.empty()) why = apply(req, kind);
+  last_command_id_ = id;
+  last_accepted_ = why.empty();
+  last_reason_ = why;
+  verdict_pending_ = true;
+  return why;
+}
+
+std::string ControlSupervisor::cmd_vel(double vx, double vy, double yaw_rate, bool finite, Refusal& kind) {
+  kind = Refusal::kNone;
+  if (!finite) return "cmd_vel: a component is not finite";  // the gait checks the three it walks by
+  GaitRequest req;
+  req.type = vx == 0.0 && vy == 0.0 && yaw_rate == 0.0 ? GaitCommandType::kStop : GaitCommandType::kWalk;
+  req.params = {model_.gait.step_length, model_.gait.step_height, model_.gait.period};
+  req.params.by_velocity = true;
+  req.params.twist = {vx, vy, yaw_rate};
+  req.params.gait = core_.gait().kind();  // the gait of the last walk (tripod at first)
+  req.controller = core_.posture().mode();
+  req.lease = kCmdVelTimeout;
+  return apply(req, kind);
+}
+
+bool ControlSupervisor::gateway_status(bool error, const std::string& message) {
+  const std::string reason = "gateway: " + message;
+  if (error && (!hw_fault_ || hw_fault_reason_ != reason)) {
+    hw_fault_reason_ = reason;
+    hw_fault_ = true;
+    core_.sensor_fault(hw_fault_reason_.c_str());
+    spdlog::warn("control: {}: holding the stance", hw_fault_reason_);
+    fault_changed_ = true;
+    return true;
+  }
+  if (!error && hw_fault_) {
+    hw_fault_ = false;
+    spdlog::info("control: hardware fault cleared ({}); walking resumes on a new command", hw_fault_reason_);
+    fault_changed_ = true;
+    return true;
+  }
+  return false;
+}
+
+bool ControlSupervisor::watch_sensors(double now) {
+  const SensorFault f = sensors_.check(now);
+  if (f != SensorFault::kNone && sensor_fault_ == SensorFault::kNone) {
+    spdlog::warn("control: {}: holding the stance", to_string(f));
+    sensor_fault_ = f;
+    core_.sensor_fault(to_string(f));
+  } else if (f == SensorFault::kNone && sensor_fault_ != SensorFault::kNone) {
+    spdlog::info("control: sensor data back ({} cleared); walking resumes on a new command", to_string(sensor_fault_));
+    sensor_fault_ = SensorFault::kNone;
+  } else {
+    return false;
+  }
+  fault_changed_ = true;
+  return true;
+}
+
+bool ControlSupervisor::verdict_due(double now) {
+  if (!verdict_pending_ || now - last_verdict_ < o_.period) return false;
+  last_verdict_ = now;
+  return true;
+}
+
+const char* ControlSupervisor::fault_reason() const {
+  if (hw_fault_) return hw_fault_reason_.c_str();
+  if (sensor_fault_ != SensorFault::kNone) return to_string(sensor_fault_);
+  return core_.gait().fault_reason();
+}
+
+GaitReport ControlSupervisor::report() {
+  verdict_pending_ = false;
+  fault_changed_ = false;
+  last_phase_ = core_.gait().phase();
+  GaitReport r;
+  r.phase = last_phase_;
+  r.cycles = core_.gait().cycles();
+  r.gait = core_.gait().kind();
+  r.controller = core_.posture().mode();
+  r.last_command_id = last_command_id_;
+  r.last_accepted = last_accepted_;
+  r.reason = last_reason_;
+  r.fault = fault_reason();
+  return r;
+}
+
+}  // namespace hexapod::supervisor

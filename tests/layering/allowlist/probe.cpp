@@ -1,0 +1,1 @@
+// Empty: the probe fails at configure time.

@@ -1,0 +1,146 @@
+// The control's policy without DDS: repeated stamps, dt from the stamps, the walk lease on the
+// robot clock, cmd_vel, the hardware fault latch from the gateway's status, the fault priority of
+// the GaitState and the verdict throttle. Times and stamps are given, so nothing here waits.
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "hexapod/supervisor/control_supervisor.hpp"
+#include "robot.hpp"
+
+namespace hexapod::supervisor {
+namespace {
+
+constexpr double T = 0.02;
+constexpr std::int64_t kT_ns = 20'000'000;
+
+class Supervisor : public ::testing::Test {
+ protected:
+  Supervisor() : sup_(hexapod::test::robot(), ControllerMode::kLinearSmall, nullptr, {}, {T, true, 2.0}) {
+    standing_pose(hexapod::test::robot(), q_);
+  }
+  // One period of the loop: the IMU of the period, then its joint state (lockstep order).
+  ControlSupervisor::Answer period(int k) {
+    const double now = T * k;
+    sup_.imu(now, now, 0.0, 0.0);
+    const auto a = sup_.joint_state(now, k * kT_ns, q_, goal_, s_);
+    q_ = goal_;
+    return a;
+  }
+  std::string command(GaitCommandType type, double lease = kDefaultWalkLease, std::uint32_t id = 1) {
+    GaitRequest r;
+    r.type = type;
+    r.params = {0.04, 0.03, 1.6};
+    r.controller = ControllerMode::kLinearSmall;
+    r.lease = lease;
+    Refusal kind = Refusal::kNone;
+    return sup_.command(id, r, "", kind);
+  }
+
+  ControlSupervisor sup_;
+  JointVector q_{}, goal_{};
+  Stability s_;
+};
+
+TEST_F(Supervisor, ARepeatedStampIsAnsweredWithoutASecondTick) {
+  ASSERT_EQ(period(0), ControlSupervisor::Answer::kTicked);
+  ASSERT_EQ(period(1), ControlSupervisor::Answer::kTicked);
+  const JointVector before = goal_;
+  EXPECT_EQ(sup_.joint_state(T, kT_ns, q_, goal_, s_), ControlSupervisor::Answer::kRepeated);
+  EXPECT_EQ(goal_, before);
+  EXPECT_EQ(sup_.ticks(), 2u);
+  EXPECT_EQ(sup_.repeated_states(), 1u);
+}
+
+TEST_F(Supervisor, TheRobotClockSumsTheStampStepsAndAJumpCountsOnePeriod) {
+  period(0);                  // the first: one period
+  period(1);
+  period(3);                  // a state lost: two periods
+  sup_.joint_state(0.08, 3 * kT_ns + 5'000'000'000, q_, goal_, s_);  // a 5 s jump (a restarted gateway): one period
+  EXPECT_NEAR(sup_.robot_time(), 5 * T, 1e-12);
+}
+
+TEST_F(Supervisor, AWalkLeaseRunsOutOnTheRobotClockAndStops) {
+  ASSERT_EQ(command(GaitCommandType::kStand), "");
+  ASSERT_EQ(command(GaitCommandType::kWalk, 0.5, 2), "");
+  int k = 0;
+  for (; k < 24; ++k) period(k);  // 0.48 s of robot time
+  EXPECT_EQ(sup_.leases_expired(), 0u);
+  for (; k < 27; ++k) period(k);
+  EXPECT_EQ(sup_.leases_expired(), 1u);  // the STOP is in: the gait ends its cycle at the next safe phase
+  // Anything but WALK ends a lease: a STAND accepted after a WALK never expires.
+  ASSERT_EQ(command(GaitCommandType::kWalk, 0.5, 3), "");
+  ASSERT_EQ(command(GaitCommandType::kStop, kDefaultWalkLease, 4), "");
+  for (; k < 100; ++k) period(k);
+  EXPECT_EQ(sup_.leases_expired(), 1u);
+}
+
+TEST_F(Supervisor, CmdVelWalksAtTheTwistAndAZeroTwistOrANonFiniteComponentDoesNot) {
+  ASSERT_EQ(command(GaitCommandType::kStand), "");
+  for (int k = 0; k < 5; ++k) period(k);
+  Refusal kind = Refusal::kNone;
+  EXPECT_EQ(sup_.cmd_vel(0.02, 0.0, 0.0, false, kind), "cmd_vel: a component is not finite");
+  EXPECT_EQ(sup_.core().gait().phase(), GaitPhase::kStand);
+  EXPECT_EQ(sup_.cmd_vel(0.02, 0.0, 0.0, true, kind), "");
+  EXPECT_TRUE(sup_.core().gait().params().by_velocity);
+  EXPECT_DOUBLE_EQ(sup_.core().gait().params().twist.vx, 0.02);
+  EXPECT_NE(sup_.cmd_vel(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0, true, kind), "");  // the gait refuses it
+  EXPECT_EQ(sup_.cmd_vel(0.0, 0.0, 0.0, true, kind), "");  // STOP
+  // A cmd_vel walk lives kCmdVelTimeout of robot time unless renewed.
+  for (int k = 5; k < 5 + static_cast<int>(kCmdVelTimeout / T) + 2; ++k) period(k);
+  EXPECT_EQ(sup_.leases_expired(), 0u);  // the zero Twist had ended the lease already
+}
+
+TEST_F(Supervisor, TheGatewaysErrorLatchesAHardwareFaultThatRefusesStandAndWalkUntilItClears) {
+  ASSERT_EQ(command(GaitCommandType::kStand), "");
+  period(0);
+  EXPECT_TRUE(sup_.gateway_status(true, "servo FR2_femur: overload"));
+  EXPECT_FALSE(sup_.gateway_status(true, "servo FR2_femur: overload"));  // the same: no change
+  EXPECT_TRUE(sup_.hardware_fault());
+  EXPECT_STREQ(sup_.fault_reason(), "gateway: servo FR2_femur: overload");
+  EXPECT_TRUE(sup_.changed());
+  EXPECT_EQ(command(GaitCommandType::kWalk, kDefaultWalkLease, 2), "hardware fault: gateway: servo FR2_femur: overload");
+  Refusal kind = Refusal::kNone;
+  EXPECT_NE(sup_.cmd_vel(0.02, 0.0, 0.0, true, kind), "");
+  EXPECT_EQ(kind, Refusal::kHardwareFault);
+  const GaitReport r = sup_.report();
+  EXPECT_STREQ(r.fault, "gateway: servo FR2_femur: overload");
+  EXPECT_EQ(r.last_command_id, 2u);
+  EXPECT_FALSE(r.last_accepted);
+  EXPECT_FALSE(sup_.changed());  // reported
+  EXPECT_TRUE(sup_.gateway_status(false, "joint commands: active"));
+  EXPECT_FALSE(sup_.hardware_fault());
+  EXPECT_EQ(command(GaitCommandType::kStand, kDefaultWalkLease, 3), "");
+}
+
+TEST_F(Supervisor, MissingImuIsASensorFaultAndTheHardwareFaultComesFirst) {
+  ASSERT_EQ(command(GaitCommandType::kStand), "");
+  period(0);
+  for (int k = 1; k < 6; ++k) sup_.joint_state(T * k, k * kT_ns, q_, goal_, s_);  // no IMU for 5 periods (lockstep: stamps)
+  EXPECT_EQ(sup_.sensor_fault(), SensorFault::kImu);
+  EXPECT_STREQ(sup_.fault_reason(), "IMU missed its deadline");
+  sup_.gateway_status(true, "bus: closed");
+  EXPECT_STREQ(sup_.fault_reason(), "gateway: bus: closed");
+  // Data back: the sensor fault clears, the hardware one stays.
+  sup_.imu(6 * T, 6 * T, 0.0, 0.0);
+  sup_.joint_state(6 * T, 6 * kT_ns, q_, goal_, s_);
+  EXPECT_TRUE(sup_.watch_sensors(6 * T));
+  EXPECT_EQ(sup_.sensor_fault(), SensorFault::kNone);
+  EXPECT_STREQ(sup_.fault_reason(), "gateway: bus: closed");
+}
+
+TEST_F(Supervisor, AStormOfCommandsGetsOneVerdictAPeriodCarryingTheLatest) {
+  command(GaitCommandType::kStand, kDefaultWalkLease, 1);
+  EXPECT_TRUE(sup_.verdict_due(0.0));
+  sup_.report();
+  command(GaitCommandType::kStand, kDefaultWalkLease, 2);
+  command(GaitCommandType::kWalk, kDefaultWalkLease, 3);
+  EXPECT_FALSE(sup_.verdict_due(0.01));     // within the period of the last one
+  EXPECT_TRUE(sup_.verdict_due(0.02));
+  EXPECT_EQ(sup_.report().last_command_id, 3u);
+  EXPECT_FALSE(sup_.verdict_due(1.0));      // nothing pending
+}
+
+}  // namespace
+}  // namespace hexapod::supervisor
