@@ -219,7 +219,7 @@ brun hexapod-healthcheck || fail "hexapod-healthcheck reports the running gatewa
 
 phase "stand and walk accepted"
 host_tool hexapod_cmd stand --timeout 30 || fail "hexapod_cmd stand was not accepted (exit $?)"
-host_tool hexapod_cmd walk --timeout 30 || fail "hexapod_cmd walk was not accepted (exit $?)"
+host_tool hexapod_cmd walk --for 120 --background --timeout 30 || fail "hexapod_cmd walk was not accepted (exit $?)"
 # Each hexapod_monitor run is a new participant: it finds a peer that missed its first
 # announcements only at the peer's next one (every 250 ms in the profiles, 3 s before them: a 3 s
 # view once saw the gateway and not the control service). Views of 5 s, until one shows the walk

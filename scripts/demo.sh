@@ -64,7 +64,7 @@ pids+=($gateway)
 
 "$bin/hexapod_cmd" stand --controller fuzzy --timeout 20 "${common[@]}"
 sleep "$settle_s"
-"$bin/hexapod_cmd" walk --controller fuzzy --for $((walk_s + 10)) --timeout 20 "${common[@]}"
+"$bin/hexapod_cmd" walk --controller fuzzy --for $((walk_s + 10)) --background --timeout 20 "${common[@]}"  # renews its lease
 echo "demo: walking up ${slope} deg for ${walk_s} s (real time)"
 for ((s = 0; s < walk_s; s += 5)); do
   sleep 5

@@ -87,7 +87,7 @@ while [ "$i" -le "$RUNS" ]; do
       sleep 0.2
     done
     t1=$(now)
-    "$BIN/hexapod_cmd" walk $P $SEC --gait-period 0.8 --timeout 10 >/dev/null 2>&1 || echo "walk not accepted ($mode run $i)" >&2
+    "$BIN/hexapod_cmd" walk $P $SEC --gait-period 0.8 --for "$SECONDS_RUN" --background --timeout 10 >/dev/null 2>&1 || echo "walk not accepted ($mode run $i)" >&2
     wait "$g" "$c" || true
     printf '%-9s %3d %12d %10.0f %10.0f %10.0f %8d\n' "$mode" "$i" $(( (t1 - t0) / 1000000 )) \
       "$(field latency_p50_us "$TMP/g.json")" "$(field latency_p99_us "$TMP/g.json")" \

@@ -14,7 +14,7 @@ rec=$!
 sleep 2
 $B/hexapod_cmd stand --controller fuzzy $P --timeout 20
 sleep 3
-$B/hexapod_cmd walk --controller fuzzy --for 30 $P --timeout 20
+$B/hexapod_cmd walk --controller fuzzy --for 30 --background $P --timeout 20
 wait $rec
 cat /tmp/r30.rec.log
 ls -la /tmp/walk30.mcap

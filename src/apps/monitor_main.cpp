@@ -159,6 +159,8 @@ int main(int argc, char** argv) {
     std::uint8_t teleop_controller = 3;
     std::uint8_t teleop_gait = hexapod_msgs::msg::GaitCommand_Constants::GAIT_TRIPOD;
     bool teleop_walking = false;  // the last key was a walk key: the walk's lease is renewed
+    std::uint32_t teleop_walk_id = 0;  // the walk the renewals (RENEW with its id) extend
+    bool teleop_confirmed = false;     // its acceptance seen in GaitState
     // The walk the keys ask for: w the paper's step straight ahead; a/d turn on the spot, z/c step
     // sideways, e/x walk forward/back by velocity (m/s, rad/s in base_link).
     std::uint8_t teleop_motion = hexapod_msgs::msg::GaitCommand_Constants::MOTION_STEP;
@@ -186,6 +188,11 @@ int main(int argc, char** argv) {
       count(st.joint_commands, cmd.take_all(cmd_s));
       count(st.stability, stab.take_all(stab_s));
       count(st.gait_state, gait.take_all(gait_s));
+      for (const auto& g : gait_s) {  // once accepted, another sender's command or a refusal ends teleop's walk
+        const bool ours = g.data.last_command_id() == teleop_walk_id;
+        if (ours && g.data.last_command_accepted()) teleop_confirmed = true;
+        if (teleop_walking && ((ours && !g.data.last_command_accepted()) || (!ours && teleop_confirmed))) teleop_walking = false;
+      }
       count(st.diagnostics, diag.take_all(diag_s));
       if (!imu_s.empty()) {
         imu_roll_pitch_deg(imu_s.back().data, st.roll_deg, st.pitch_deg);
@@ -232,8 +239,9 @@ int main(int argc, char** argv) {
         // the link stops the robot within kTeleopLease and the gait's next safe phase.
         const auto now_key = std::chrono::steady_clock::now();
         if (command >= 0) teleop_walking = command == 1;
-        if (command < 0 && teleop_walking && now_key >= next_renewal) command = 1;
-        if (command == 1) next_renewal = now_key + kTeleopRenewal;
+        const bool renewal = command < 0 && teleop_walking && now_key >= next_renewal;
+        if (renewal) command = hexapod_msgs::msg::GaitCommand_Constants::RENEW;
+        if (command == 1 || renewal) next_renewal = now_key + kTeleopRenewal;
         if (command >= 0) {
           hexapod_msgs::msg::GaitCommand c;
           c.header().stamp(dds::ros_now());
@@ -242,8 +250,13 @@ int main(int argc, char** argv) {
           c.step_height(walk.step_height);
           c.period(walk.period);
           c.controller(teleop_controller);
-          c.command_id(static_cast<std::uint32_t>(ids()) | 1u);
-          c.lease_duration(command == 1 ? kTeleopLease : 0.0);
+          if (!renewal) c.command_id(static_cast<std::uint32_t>(ids()) | 1u);
+          else c.command_id(teleop_walk_id);
+          if (command == 1) {
+            teleop_walk_id = c.command_id();
+            teleop_confirmed = false;
+          }
+          c.lease_duration(command == 1 || renewal ? kTeleopLease : 0.0);
           c.motion(teleop_motion);
           c.linear_x(teleop_vx);
           c.linear_y(teleop_vy);

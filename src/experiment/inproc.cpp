@@ -117,16 +117,16 @@ InprocResult run_inproc(const RobotModel& model, const GainSchedule* fuzzy, cons
     const double delay = spec.max_start_delay_s > 0.0
                              ? std::uniform_real_distribution<double>(0.0, spec.max_start_delay_s)(rng) : 0.0;
     const long walk_at = std::lround(delay / spec.period_s);
-    auto request = [&](GaitCommandType type, const GaitParams& params) {
+    auto request = [&](GaitCommandType type, const GaitParams& params, double now_s) {
       supervisor::GaitRequest r;
       r.type = type;
       r.params = params;
       r.controller = spec.controller;
-      r.lease = supervisor::kMaxWalkLease;  // the run's own end stops it
+      r.lease = spec.duration_s + 60.0;  // the run's own end stops it (no sender to renew it here)
       Refusal kind = Refusal::kNone;
-      return control.command(static_cast<std::uint32_t>(type) + 1, r, "", kind);
+      return control.command(now_s, static_cast<std::uint32_t>(type) + 1, r, "", kind);
     };
-    request(GaitCommandType::kStand, {});
+    request(GaitCommandType::kStand, {}, 0.0);
     const GaitParams walk = walk_of(model, spec.gait, spec.by_velocity, spec.twist);
     const long periods = std::lround(spec.duration_s / spec.period_s);
     const auto period_ns = static_cast<std::int64_t>(std::llround(spec.period_s * 1e9));
@@ -138,7 +138,7 @@ InprocResult run_inproc(const RobotModel& model, const GainSchedule* fuzzy, cons
     for (long k = 0; k <= periods && !cancel.load(std::memory_order_relaxed); ++k) {
       const double t = spec.period_s * static_cast<double>(k);  // the robot's clock: both services' "now"
       if (k == walk_at) {
-        const std::string why = request(GaitCommandType::kWalk, walk);
+        const std::string why = request(GaitCommandType::kWalk, walk, t);
         if (!why.empty()) {
           res.error = "WALK refused: " + why;
           return res;

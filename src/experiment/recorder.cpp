@@ -162,7 +162,22 @@ std::string Recorder::command(std::uint8_t command, ControllerMode controller, c
   std::unique_lock<std::mutex> lock(mutex_);
   if (!verdict_cv_.wait_for(lock, timeout, [&] { return verdict_id_ == msg.command_id(); }))
     return "no verdict from the control service within " + std::to_string(timeout.count()) + " ms";
-  return verdict_accepted_ ? std::string() : "rejected: " + verdict_reason_;
+  if (!verdict_accepted_) return "rejected: " + verdict_reason_;
+  if (command == hexapod_msgs::msg::GaitCommand_Constants::WALK) walk_id_ = msg.command_id();
+  return {};
+}
+
+bool Recorder::renew(double lease_s) {
+  hexapod_msgs::msg::GaitCommand msg;  // the control reads a renewal's id and lease only
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (walk_id_ == 0) return false;
+    msg.command_id(walk_id_);
+  }
+  msg.header().stamp(dds::ros_now());
+  msg.command(hexapod_msgs::msg::GaitCommand_Constants::RENEW);
+  msg.lease_duration(lease_s);
+  return ep_->gait_command.write(msg);
 }
 
 std::vector<Row> Recorder::rows() const {

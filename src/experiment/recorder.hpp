@@ -32,9 +32,12 @@ class Recorder {
 
   // Sends a GaitCommand (STAND, WALK ... of GaitCommand.idl) and waits for GaitState's verdict.
   // Returns "" when accepted, else why not (rejected with the service's reason, or no verdict).
-  // lease_s: how long a WALK lasts (GaitCommand.lease_duration, simulated seconds in lockstep).
+  // lease_s: how long a WALK lasts without a renewal (GaitCommand.lease_duration, s of wall time).
   std::string command(std::uint8_t command, ControllerMode controller, const GaitDefaults& gait,
                       std::chrono::milliseconds timeout, double lease_s = 0.0);
+  // RENEW of the last accepted WALK with the lease (s), not waited for: the walk's sender is
+  // alive. False when there is no walk to renew or the write failed.
+  bool renew(double lease_s);
 
   // Latest ground truth (for the run loop: progress and overturn).
   double sim_time() const { return sim_time_.load(); }
@@ -63,6 +66,7 @@ class Recorder {
   std::map<std::int64_t, Row> rows_;
   std::uint32_t cycles_ = 0;
   std::uint32_t verdict_id_ = 0;
+  std::uint32_t walk_id_ = 0;  // the last accepted WALK's command id (0: none)
   bool verdict_accepted_ = false;
   std::string verdict_reason_;
   std::string overturn_cause_;

@@ -107,8 +107,11 @@ RunResult run_one(const RunSpec& spec, const RunConfig& c, const RobotModel& mod
       matched = rec.wait_for_control(milliseconds(50));
     }
     if (!matched) return finish(RunStatus::kTimedOut, failure(control, "did not match the recorder within 15 s"));
-    // The walk lasts the whole run (the control's default lease is 60 s; runs can be longer).
-    const double lease = std::min(3600.0, c.duration_s + 30.0);
+    // The walk's lease is renewed every half second of wall time while the run goes on, as an
+    // operator's hexapod_cmd does: a runner that dies stops its robot.
+    constexpr double lease = 2.0;
+    constexpr auto kRenewEvery = milliseconds(500);
+    auto next_renewal = std::chrono::steady_clock::now() + kRenewEvery;
     for (std::uint8_t cmd : {kStand, kWalk}) {
       const std::string why = rec.command(cmd, mode, model.gait, milliseconds(10000), cmd == kWalk ? lease : 0.0);
       if (!why.empty()) return finish(RunStatus::kFailed, failure(control, std::string(cmd == kStand ? "STAND" : "WALK") + ": " + why));
@@ -161,6 +164,10 @@ RunResult run_one(const RunSpec& spec, const RunConfig& c, const RobotModel& mod
           res.restarted_at_s = rec.sim_time();
           armed = true;
         }
+      }
+      if (std::chrono::steady_clock::now() >= next_renewal) {
+        rec.renew(lease);
+        next_renewal += kRenewEvery;
       }
       // An overturn ends the run: record a little of the fall (Figs. 24 and 26), then stop.
       if (rec.overturned() && overturn_at < 0.0) overturn_at = t;

@@ -70,7 +70,7 @@ struct ControlService::Impl {
   void on_imu();
   int run();
   void handle_gait_commands(double now);
-  void handle_cmd_vel();
+  void handle_cmd_vel(double now);
   void handle_joint_state(double now);
   void watch_gateway();
   void publish_gait_state();
@@ -154,7 +154,7 @@ void ControlService::Impl::handle_gait_commands(double now) {
     GaitRequest req;
     Refusal kind = Refusal::kNone;
     const std::string decode_error = decode_gait_command(c.data, req, &kind);
-    const std::string why = sup.command(c.data.command_id(), req, decode_error, kind);
+    const std::string why = sup.command(now, c.data.command_id(), req, decode_error, kind);
     ++commands_received;
     if (why.empty()) {
       ++commands_accepted;
@@ -170,14 +170,14 @@ void ControlService::Impl::handle_gait_commands(double now) {
 // cmd_vel (geometry_msgs/Twist, as teleop_twist_keyboard, a joystick node or Nav2 send it): the
 // supervisor walks at it on a short lease (a silent sender stops the robot at the next safe
 // phase); refusals are counted and logged, not answered.
-void ControlService::Impl::handle_cmd_vel() {
+void ControlService::Impl::handle_cmd_vel(double now) {
   if (!twist_reader.take_latest(twist)) return;
   ++twists_received;
   const auto& l = twist.linear();
   const auto& a = twist.angular();
   Refusal kind = Refusal::kNone;
   const bool finite = std::isfinite(l.z()) && std::isfinite(a.x()) && std::isfinite(a.y());
-  const std::string why = sup.cmd_vel(l.x(), l.y(), a.z(), finite, kind);
+  const std::string why = sup.cmd_vel(now, l.x(), l.y(), a.z(), finite, kind);
   if (!why.empty()) {
     ++twists_rejected;
     rejected_log.warn("control: cmd_vel rejected: " + why);
@@ -302,7 +302,7 @@ int ControlService::Impl::run() {
     const double now = std::chrono::duration<double>(Clock::now() - t0).count();
     watch_gateway();
     handle_gait_commands(now);
-    handle_cmd_vel();
+    handle_cmd_vel(now);
     if (sup.watch_sensors(now)) publish_gait_state();
     if (now - last_gait_state >= 1.0) {
       publish_gait_state();

@@ -130,8 +130,9 @@ std::string decode_gait_command(const hexapod_msgs::msg::GaitCommand& msg, GaitR
   Refusal ignored = Refusal::kNone;
   Refusal& k = kind != nullptr ? *kind : ignored;
   k = Refusal::kUnknownCommand;
-  if (msg.command() > static_cast<std::uint8_t>(GaitCommandType::kRelax))
-    return "unknown command " + std::to_string(msg.command()) + " (STAND 0, WALK 1, STOP 2, RELAX 3)";
+  const bool renew = msg.command() == hexapod_msgs::msg::GaitCommand_Constants::RENEW;
+  if (msg.command() > static_cast<std::uint8_t>(GaitCommandType::kRelax) && !renew)
+    return "unknown command " + std::to_string(msg.command()) + " (STAND 0, WALK 1, STOP 2, RELAX 3, RENEW 4)";
   k = Refusal::kUnknownController;
   if (msg.controller() > static_cast<std::uint8_t>(ControllerMode::kFuzzy))
     return "unknown controller " + std::to_string(msg.controller()) + " (NONE 0, LINEAR_PD_SMALL 1, LINEAR_PD_LARGE 2, FUZZY_PD 3)";
@@ -139,9 +140,11 @@ std::string decode_gait_command(const hexapod_msgs::msg::GaitCommand& msg, GaitR
   const double lease = msg.lease_duration();
   if (!std::isfinite(lease) || lease < 0.0 || lease > kMaxWalkLease)
     return "lease_duration " + std::to_string(lease) + " s outside [0, " + std::to_string(static_cast<int>(kMaxWalkLease)) +
-           "] s (0: the default of " + std::to_string(static_cast<int>(kDefaultWalkLease)) + " s)";
+           "] s (0: the default of " + std::to_string(static_cast<int>(kDefaultWalkLease)) + " s; a longer walk is "
+           "renewed by its sender with RENEW)";
   out.lease = lease == 0.0 ? kDefaultWalkLease : lease;
-  out.type = static_cast<GaitCommandType>(msg.command());
+  out.renew = renew;
+  out.type = renew ? GaitCommandType::kWalk : static_cast<GaitCommandType>(msg.command());
   out.controller = static_cast<ControllerMode>(msg.controller());
   k = Refusal::kUnknownCommand;
   if (msg.motion() > hexapod_msgs::msg::GaitCommand_Constants::MOTION_VELOCITY)

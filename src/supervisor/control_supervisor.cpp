@@ -27,8 +27,9 @@ ControlSupervisor::Answer ControlSupervisor::joint_state(double now, std::int64_
   last_stamp_ns_ = stamp_ns;
   if (sensors_.stale_imu(now)) watch_sensors(now);
   robot_time_ += dt;
-  if (lease_end_ >= 0.0 && robot_time_ >= lease_end_) {  // an expired WALK: STOP at the next safe phase
+  if (lease_end_ >= 0.0 && now >= lease_end_) {  // an expired WALK: STOP at the next safe phase
     lease_end_ = -1.0;
+    walk_id_ = 0;
     ++leases_expired_;
     core_.command(GaitCommandType::kStop, core_.gait().params());
     spdlog::info("control: walk lease ran out: stopping at the next safe phase");
@@ -38,7 +39,7 @@ ControlSupervisor::Answer ControlSupervisor::joint_state(double now, std::int64_
   return Answer::kTicked;
 }
 
-std::string ControlSupervisor::apply(const GaitRequest& req, Refusal& kind) {
+std::string ControlSupervisor::apply(double now, const GaitRequest& req, Refusal& kind) {
   kind = admission(req.type, hw_fault_, sensor_fault_);
   if (kind == Refusal::kHardwareFault) return "hardware fault: " + hw_fault_reason_;
   if (kind == Refusal::kSensorMissing) return std::string("sensor data missing: ") + to_string(sensor_fault_);
@@ -50,14 +51,33 @@ std::string ControlSupervisor::apply(const GaitRequest& req, Refusal& kind) {
     kind = r.refusal;
     return r.why();
   }
-  lease_end_ = req.type == GaitCommandType::kWalk ? robot_time_ + req.lease : -1.0;
+  lease_end_ = req.type == GaitCommandType::kWalk ? now + req.lease : -1.0;
+  walk_id_ = 0;
   return {};
 }
 
-std::string ControlSupervisor::command(std::uint32_t id, const GaitRequest& req, const std::string& decode_error,
-                                       Refusal& kind) {
+std::string ControlSupervisor::renew(double now, std::uint32_t id, double lease, Refusal& kind) {
+  kind = Refusal::kLease;
+  if (id == 0 || id != walk_id_ || lease_end_ < 0.0)
+    return "renew " + std::to_string(id) + ": no walk with this id is running (it ended, or it never began here): "
+           "send a new walk";
+  if (!core_.gait().walking())
+    return std::string("renew: the walk is not moving (phase ") + to_string(core_.gait().phase()) + "): send a new walk";
+  kind = Refusal::kNone;
+  lease_end_ = now + lease;
+  ++renewals_;
+  return {};
+}
+
+std::string ControlSupervisor::command(double now, std::uint32_t id, const GaitRequest& req,
+                                       const std::string& decode_error, Refusal& kind) {
   std::string why = decode_error;
-  if (why.empty()) why = apply(req, kind);
+  if (why.empty() && req.renew) {
+    why = renew(now, id, req.lease, kind);
+  } else if (why.empty()) {
+    why = apply(now, req, kind);
+    if (why.empty() && req.type == GaitCommandType::kWalk) walk_id_ = id;
+  }
   last_command_id_ = id;
   last_accepted_ = why.empty();
   last_reason_ = why;
@@ -65,7 +85,7 @@ std::string ControlSupervisor::command(std::uint32_t id, const GaitRequest& req,
   return why;
 }
 
-std::string ControlSupervisor::cmd_vel(double vx, double vy, double yaw_rate, bool finite, Refusal& kind) {
+std::string ControlSupervisor::cmd_vel(double now, double vx, double vy, double yaw_rate, bool finite, Refusal& kind) {
   kind = Refusal::kNone;
   if (!finite) return "cmd_vel: a component is not finite";  // the gait checks the three it walks by
   GaitRequest req;
@@ -76,7 +96,7 @@ std::string ControlSupervisor::cmd_vel(double vx, double vy, double yaw_rate, bo
   req.params.gait = core_.gait().kind();  // the gait of the last walk (tripod at first)
   req.controller = core_.posture().mode();
   req.lease = kCmdVelTimeout;
-  return apply(req, kind);
+  return apply(now, req, kind);
 }
 
 bool ControlSupervisor::gateway_status(bool error, const std::string& message) {

@@ -42,6 +42,7 @@ RunResult cmd(const std::string& command, const std::string& secure, const std::
   auto a = common_args("hexapod_cmd", secure, identity);
   a.insert(a.begin() + 1, command);
   a.insert(a.end(), {"--controller", "linear-small", "--gait-period", "0.8", "--timeout", std::to_string(timeout_s)});
+  if (command == "walk") a.insert(a.end(), {"--for", "600", "--background"});  // renewed until the robot stops
   return run(a, milliseconds(static_cast<int>(timeout_s * 1000) + 15000));
 }
 

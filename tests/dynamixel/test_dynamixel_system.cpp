@@ -71,7 +71,7 @@ TEST_F(DynamixelSystem, WalkingSendsTripodGoalsWithinTheJointLimitsToTheVirtualS
     // The rate-limited stand-up from q = 0. A fixed time: the gait is in step 1 from the accepted
     // STAND on, and the gateway's rate limit reports no "reached".
     std::this_thread::sleep_for(milliseconds(1500));
-    ASSERT_EQ(cmd({"walk", "--controller", "none", "--gait-period", "1.6", "--step-height", "0.03"}), 0);
+    ASSERT_EQ(cmd({"walk", "--for", "600", "--background", "--controller", "none", "--gait-period", "1.6", "--step-height", "0.03"}), 0);
     first = goal_lines(servo_log()).size();
     hexapod_msgs::msg::GaitState g;
     std::string fault;
@@ -269,7 +269,7 @@ TEST_F(DynamixelSystem, AnOverloadWhileWalkingHoldsTheGoalsAndFaultsTheGaitNamin
   ASSERT_NO_FATAL_FAILURE(start_robot({"--error", "14:0x20", "--error-after", "7", "--error-until", "11"}));
   const auto since = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   ASSERT_EQ(stand_when_ready(), 0);
-  ASSERT_EQ(cmd({"walk", "--controller", "none"}), 0);
+  ASSERT_EQ(cmd({"walk", "--for", "600", "--background", "--controller", "none"}), 0);
   ASSERT_LT(since(), kFaultFrom - 1.0) << "start-up too slow for this test's schedule";
 
   // Walking until the fault. A loaded CI machine can delay the emulator past the joint-state
@@ -284,7 +284,7 @@ TEST_F(DynamixelSystem, AnOverloadWhileWalkingHoldsTheGoalsAndFaultsTheGaitNamin
     }
     if (!reason.empty() && reason.find("hardware fault") == std::string::npos && since() < kFaultFrom - 1.0) {
       std::printf("note: %s at %.1f s; walking again\n", reason.c_str(), since());
-      if (cmd({"stand", "--controller", "none"}) == 0) cmd({"walk", "--controller", "none"});
+      if (cmd({"stand", "--controller", "none"}) == 0) cmd({"walk", "--for", "600", "--background", "--controller", "none"});
       reason.clear();
     }
     std::this_thread::sleep_for(milliseconds(10));
@@ -300,7 +300,7 @@ TEST_F(DynamixelSystem, AnOverloadWhileWalkingHoldsTheGoalsAndFaultsTheGaitNamin
   // After the fault: walking is accepted again, and walked for one gait cycle (1.6 s).
   while (since() < kFaultUntil + 1.5) std::this_thread::sleep_for(milliseconds(50));
   EXPECT_EQ(cmd({"stand", "--controller", "none"}, &why), 0) << why;
-  EXPECT_EQ(cmd({"walk", "--controller", "none"}, &why), 0) << why;
+  EXPECT_EQ(cmd({"walk", "--for", "600", "--background", "--controller", "none"}, &why), 0) << why;
   // Walked until the goals follow the walk again: 10 distinct goals past the fault (the check at
   // the end), about a gait cycle (1.6 s); the servo log read again until then.
   std::vector<std::pair<double, SyncLine>> lines;

@@ -153,7 +153,9 @@ class LossyNetwork : public ::testing::Test {
   }
   // hexapod_cmd on the robot side; its gait command crosses to the control service.
   int cmd(const NetnsPair& net, const std::string& what, std::string* out, double* ms) {
-    const auto args = robot_side(net, "hexapod_cmd", {what, "--timeout", "20"});
+    std::vector<std::string> a{what, "--timeout", "20"};
+    if (what == "walk") a.insert(a.end(), {"--for", "600", "--background"});  // renewed until another command or an outage
+    const auto args = robot_side(net, "hexapod_cmd", a);
     const auto t = Clock::now();
     const int rc = run(args, out, std::chrono::seconds(40));
     if (ms != nullptr) *ms = std::chrono::duration<double, std::milli>(Clock::now() - t).count();
@@ -355,6 +357,43 @@ TEST_F(LossyNetwork, TenPercentLossDegradesSensorsWithoutAFaultStormAndAnOutageI
   EXPECT_LT(gw_safe_ms, 1e3 * kSafeTimeoutS + 120.0 + outage_set.robot_ms);
   // And recovered on a new command (within 25 s, walk resent after a new hold).
   EXPECT_TRUE(resumed) << out << (after.c.empty() ? "" : after.lc().dump());
+}
+
+// Walks need a live operator: hexapod_cmd walk --for 120 on another host (the monitor side of
+// the pair) walks the robot (gateway and control on the robot side) by renewing a 2 s lease; when
+// the operator's link goes down the renewals stop and the robot stands within the lease and a
+// gait cycle, long before --for. Seen by a monitor on the robot side.
+TEST_F(LossyNetwork, AnOperatorWhoseLinkDropsStopsTheRobotWithinOneLease) {
+  NetnsPair net(/*multicast_route=*/true);
+  Child gateway(robot_side(net, "hexapod_gateway", {"--backend", "loopback", "--safe-timeout", std::to_string(kSafeTimeoutS)}),
+                dds::test::temp_path("gateway.err"));
+  Child control(robot_side(net, "hexapod_control", {}), dds::test::temp_path("control.err"));
+  Child mon(robot_side(net, "hexapod_monitor", {"--json", "--refresh", "0.1"}), dds::test::temp_path("mon_r.err"),
+            dds::test::temp_path("mon_r.out"));
+  auto logs = [&] { return "gateway: " + gateway.stderr_text() + "\ncontrol: " + control.stderr_text(); };
+  auto operator_cmd = [&](std::vector<std::string> a) { return control_side(net, "hexapod_cmd", std::move(a)); };
+  std::string out;
+  ASSERT_EQ(run(operator_cmd({"stand", "--timeout", "20"}), &out), 0) << out << logs();
+  Child walker(operator_cmd({"walk", "--for", "120", "--lease", "2", "--gait-period", "0.8", "--timeout", "20"}),
+               dds::test::temp_path("walker.err"), dds::test::temp_path("walker.out"));
+  auto phase = [&] {
+    const auto lines = json_lines(mon.stdout_text());
+    return lines.empty() ? std::string() : lines.back().value("gait", nlohmann::json::object()).value("phase", "");
+  };
+  auto stepping = [&] { const std::string p = phase(); return p == "step2" || p == "step3" || p == "step4"; };
+  ASSERT_TRUE(hexapod::test::wait_until(stepping, std::chrono::seconds(20))) << walker.stderr_text() << logs();
+  // Renewed across the link: still walking after more than a lease.
+  hold_for(std::chrono::milliseconds(2500));
+  ASSERT_TRUE(stepping()) << "phase " << phase() << " before the link went down; " << walker.stderr_text();
+  ASSERT_TRUE(ip({"-n", net.monitor(), "link", "set", net.monitor_if(), "down"}));
+  const auto down = Clock::now();
+  ASSERT_TRUE(hexapod::test::wait_until([&] { return phase() == "step1-stand"; }, std::chrono::seconds(6)))
+      << "still " << phase() << " 6 s after the operator's link went down";
+  const double stood_ms = std::chrono::duration<double, std::milli>(Clock::now() - down).count();
+  ::testing::Test::RecordProperty("stop_after_link_down_ms", static_cast<int>(stood_ms));
+  std::printf("the robot stood %.0f ms after the operator's link went down (lease 2 s, gait period 0.8 s)\n", stood_ms);
+  EXPECT_LE(stood_ms, 1000.0 * (2.0 + 0.8 + 0.5));  // lease, a gait cycle, slack (the monitor's 0.1 s views included)
+  EXPECT_TRUE(gateway.running() && control.running()) << logs();
 }
 
 }  // namespace

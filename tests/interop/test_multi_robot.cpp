@@ -125,7 +125,7 @@ TEST(MultiRobot, EachControlCommandsOnlyItsOwnGatewayAndEachMonitorSeesOnlyItsRo
   co.participant_profile = kProfile;
   dds::Context ctx(co);
   RobotView view1(ctx, "robot1"), view2(ctx, "robot2");
-  ASSERT_EQ(run("hexapod_cmd", "robot1", {"walk", "--gait-period", "0.8"}), 0);
+  ASSERT_EQ(run("hexapod_cmd", "robot1", {"walk", "--for", "600", "--background", "--gait-period", "0.8"}), 0);
   Child monitor1 = monitor("robot1");
   Child monitor2 = monitor("robot2");
   const auto end = Clock::now() + std::chrono::seconds(3);
@@ -222,7 +222,7 @@ TEST(MultiRobot, AnOverturnedRobotNeverHoldsTheOtherRobotsControl) {
   ASSERT_EQ(run("hexapod_cmd", "r1", {"stand"}), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // the stand's motion (no "done" signal), then walk
   std::string out;
-  ASSERT_EQ(run("hexapod_cmd", "r1", {"walk", "--gait-period", "0.8"}, &out), 0) << out;
+  ASSERT_EQ(run("hexapod_cmd", "r1", {"walk", "--for", "600", "--background", "--gait-period", "0.8"}, &out), 0) << out;
   Child monitor1 = monitor("r1");
   Child monitor2 = monitor("r2");
   // 4 s: four of r2's once-a-second ERROR statuses, each of which held r1 before.

@@ -102,7 +102,7 @@ class OneController : public ::testing::Test {
     v.poll_for(std::chrono::seconds(5), [&] { return v.level >= 0 && v.level < 2; });
     EXPECT_LT(v.level, 2) << v.message;
     EXPECT_EQ(v.message.find("second joint-command writer"), std::string::npos) << v.message;
-    ASSERT_EQ(run_cmd({"walk", "--gait-period", "0.8"}), 0) << robot_->logs();
+    ASSERT_EQ(run_cmd({"walk", "--for", "600", "--background", "--gait-period", "0.8"}), 0) << robot_->logs();
     v.ref = v.last_position;
     v.motion = 0.0;
     v.poll_for(std::chrono::seconds(3), [&] { return v.motion > 0.05; });

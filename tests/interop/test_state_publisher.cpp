@@ -35,7 +35,7 @@ class StatePublisherTest : public ::testing::Test {
       return a;
     };
     ASSERT_EQ(run(cmd({"stand"}), "stand", &out, std::chrono::seconds(40)), 0) << out;
-    ASSERT_EQ(run(cmd({"walk", "--for", "60"}), "walk", &out, std::chrono::seconds(40)), 0) << out;
+    ASSERT_EQ(run(cmd({"walk", "--background", "--for", "60"}), "walk", &out, std::chrono::seconds(40)), 0) << out;
     std::vector<std::string> viz{HEXAPOD_CYCLONE_VIZ, "--joint-names", joint_names_csv(), "--namespace",
                                  robot.ros_namespace, "--min-motion-deg", "2", "--timeout", "40"};
     viz.insert(viz.end(), viz_args.begin(), viz_args.end());

@@ -1,7 +1,8 @@
-// Walk leases: a WALK lasts GaitCommand.lease_duration (hexapod_cmd walk --for
-// S) unless another WALK renews it; an expired walk stops at the gait's next safe phase, as STOP
-// does. Real processes: gateway (loopback) and hexapod_control; hexapod_cmd, and the test's own
-// participant renewing as hexapod_monitor --teleop does.
+// Walk leases: a WALK lasts GaitCommand.lease_duration (2 s by default, 5 s at most) unless its
+// sender renews it (RENEW with its id: hexapod_cmd walk --for S, hexapod_monitor --teleop); an
+// expired walk stops at the gait's next safe phase, as STOP does, so a frozen or vanished sender
+// stops the robot within one lease. Real processes: gateway (loopback) and hexapod_control;
+// hexapod_cmd, hexapod_monitor and the test's own participant.
 #include <poll.h>
 #include <pty.h>
 #include <signal.h>
@@ -10,7 +11,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -53,14 +56,22 @@ class WalkLease : public ::testing::Test {
         ctx_->create_reader<hexapod_msgs::msg::GaitState>(dds::topics::kGaitState, profiles::kState.reader));
     ASSERT_EQ(cmd({"stand"}), 0) << robot_->logs();
   }
-  int cmd(std::vector<std::string> args) {
+  std::vector<std::string> cmd_argv(std::vector<std::string> args) const {
     RobotOptions o;
     o.ros_namespace = kNs;
     o.profile = kProfile;
     auto argv = service_args("hexapod_cmd", o);
     argv.insert(argv.begin() + 1, args.begin(), args.end());
-    Child c(argv, dds::test::temp_path("lease_cmd.err"));
+    return argv;
+  }
+  int cmd(std::vector<std::string> args) {
+    Child c(cmd_argv(std::move(args)), dds::test::temp_path("lease_cmd.err"));
     return c.wait(std::chrono::seconds(30)).value_or(-1);
+  }
+  // Watches until the robot walks, at most `limit` s.
+  bool watch_until_walking(double limit, Clock::time_point t0) {
+    for (const auto end = Clock::now() + std::chrono::duration<double>(limit); !walked && Clock::now() < end;) watch(0.01, t0);
+    return walked;
   }
   // Polls GaitState for up to `d`; phase is the latest; walked is set once a step 2-4 was seen;
   // stood_at is when the phase went back to step 1 after walking (s since t0), or -1.
@@ -87,18 +98,81 @@ class WalkLease : public ::testing::Test {
   double stood_at = -1.0;
 };
 
-TEST_F(WalkLease, AWalkForTwoSecondsStopsByItselfAtTheNextSafePhase) {
-  ASSERT_EQ(cmd({"walk", "--for", "2", "--gait-period", "0.8"}), 0) << robot_->logs();
+// One WALK, no renewal: the robot walks one lease and stops by itself.
+TEST_F(WalkLease, AWalkOfOneLeaseStopsByItselfAtTheNextSafePhase) {
+  ASSERT_EQ(cmd({"walk", "--lease", "2", "--gait-period", "0.8"}), 0) << robot_->logs();
   const auto accepted = Clock::now();  // the lease began a GaitState round trip before
   watch(2.0 + kGaitPeriod + kSlack + 1.0, accepted);  // 1 s more: it stays standing
   EXPECT_TRUE(walked);
-  ASSERT_GE(stood_at, 0.0) << "still walking " << 2.0 + kGaitPeriod + kSlack + 1.0 << " s after a walk --for 2";
+  ASSERT_GE(stood_at, 0.0) << "still walking " << 2.0 + kGaitPeriod + kSlack + 1.0 << " s after a walk of one 2 s lease";
   EXPECT_GE(stood_at, 2.0 - 0.2) << "stopped before its lease ran out";
   EXPECT_LE(stood_at, 2.0 + kGaitPeriod + kSlack);
   EXPECT_FALSE(walked_again);
   EXPECT_EQ(phase, kStand);
   EXPECT_FALSE(last.fault()) << last.fault_reason();
   EXPECT_TRUE(robot_->running()) << robot_->logs();
+}
+
+// walk --for 4 outlives its 2 s lease by renewing it, then sends STOP and exits 0.
+TEST_F(WalkLease, WalkForRenewsPastItsLeaseThenStops) {
+  const auto start = Clock::now();
+  Child walker(cmd_argv({"walk", "--for", "4", "--lease", "2", "--gait-period", "0.8"}), dds::test::temp_path("walker.err"),
+               dds::test::temp_path("walker.out"));
+  ASSERT_TRUE(watch_until_walking(10.0, start)) << walker.stderr_text() << robot_->logs();
+  const auto walking = Clock::now();
+  std::optional<int> rc;
+  while (!(rc = walker.poll()) && since(start) < 20.0) watch(0.02, walking);
+  ASSERT_TRUE(rc.has_value()) << "walk --for 4 still running after 20 s";
+  EXPECT_EQ(*rc, 0) << walker.stdout_text() << walker.stderr_text();
+  EXPECT_LT(stood_at, 0.0) << "stood " << stood_at << " s into a renewed 4 s walk";
+  EXPECT_GE(since(walking), 4.0 - 0.5) << "the walk ended before --for";
+  stood_at = -1.0;
+  watch(kGaitPeriod + kSlack, Clock::now());
+  EXPECT_GE(stood_at, 0.0) << "still walking after walk --for sent STOP";
+  EXPECT_NE(walker.stdout_text().find("stop accepted"), std::string::npos) << walker.stdout_text();
+}
+
+// A frozen operator (SIGSTOP: a hung laptop, as far as the robot can tell) renews nothing, and
+// the robot stops within its one lease and a gait cycle, not at the walk's --for of 60 s. Once the
+// operator thaws, its next renewal is refused: the walk never restarts by itself.
+TEST_F(WalkLease, AFrozenOperatorStopsTheRobotWithinOneLease) {
+  const auto start = Clock::now();
+  Child walker(cmd_argv({"walk", "--for", "60", "--lease", "2", "--gait-period", "0.8"}), dds::test::temp_path("walker.err"),
+               dds::test::temp_path("walker.out"));
+  ASSERT_TRUE(watch_until_walking(10.0, start)) << walker.stderr_text() << robot_->logs();
+  watch(2.5, start);  // more than a lease: renewals keep it walking
+  ASSERT_LT(stood_at, 0.0) << "stood before the operator froze";
+  walker.signal(SIGSTOP);
+  const auto frozen = Clock::now();
+  watch(2.0 + kGaitPeriod + kSlack + 0.5, frozen);
+  ASSERT_GE(stood_at, 0.0) << "still walking " << 2.0 + kGaitPeriod + kSlack + 0.5 << " s after the operator froze";
+  ::testing::Test::RecordProperty("stop_after_freeze_ms", static_cast<int>(1000.0 * stood_at));
+  std::printf("robot stood %.0f ms after the operator froze (lease 2 s, gait period 0.8 s)\n", 1000.0 * stood_at);
+  EXPECT_LE(stood_at, 2.0 + kGaitPeriod + kSlack);
+  walker.signal(SIGCONT);
+  const auto rc = walker.wait(std::chrono::seconds(5));
+  ASSERT_TRUE(rc.has_value()) << "the thawed operator went on";
+  EXPECT_EQ(*rc, 1) << walker.stdout_text() << walker.stderr_text();
+  EXPECT_NE(walker.stderr_text().find("walk ended"), std::string::npos) << walker.stderr_text();
+  watch(1.0, frozen);
+  EXPECT_FALSE(walked_again) << "the walk restarted after the operator thawed";
+  EXPECT_TRUE(robot_->running()) << robot_->logs();
+}
+
+// SIGTERM (or Ctrl-C) to walk --for stops the robot at once (a STOP, not the lease) and exits 130.
+TEST_F(WalkLease, SigtermToTheWalkerSendsStop) {
+  const auto start = Clock::now();
+  Child walker(cmd_argv({"walk", "--for", "60", "--lease", "5", "--gait-period", "0.8"}), dds::test::temp_path("walker.err"),
+               dds::test::temp_path("walker.out"));
+  ASSERT_TRUE(watch_until_walking(10.0, start)) << walker.stderr_text() << robot_->logs();
+  walker.signal(SIGTERM);
+  const auto term = Clock::now();
+  const auto rc = walker.wait(std::chrono::seconds(10));
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 130) << walker.stderr_text();
+  watch(kGaitPeriod + kSlack + 0.3, term);
+  ASSERT_GE(stood_at, 0.0) << "still walking after the walker's SIGTERM";
+  EXPECT_LE(stood_at, kGaitPeriod + kSlack) << "stood at the lease's end, not on the STOP";
 }
 
 TEST_F(WalkLease, RenewedWalksKeepWalkingAndTheLastOneStopsWhenItsLeaseRunsOut) {

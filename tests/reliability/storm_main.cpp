@@ -37,6 +37,7 @@ GaitCommand make(Kind kind, std::mt19937_64& rng) {
   GaitCommand c;
   c.header().stamp(hd::ros_now());
   c.command(1);  // WALK
+  c.lease_duration(5.0);  // the longest: the robot still walks on the storm's last valid WALK when the test looks
   c.controller(static_cast<std::uint8_t>(std::uniform_int_distribution<int>(0, 3)(rng)));
   c.step_length(0.01 + 0.04 * u(rng));
   c.step_height(0.015 + 0.015 * u(rng));
@@ -57,7 +58,7 @@ GaitCommand make(Kind kind, std::mt19937_64& rng) {
     case Kind::kNegativeLength: c.step_length(-big); break;
     case Kind::kHugeHeight: c.step_height(big); break;
     case Kind::kBadPeriod: c.period(u(rng) < 0.5 ? big : 0.0); break;
-    case Kind::kUnknownCommand: c.command(static_cast<std::uint8_t>(std::uniform_int_distribution<int>(4, 255)(rng))); break;
+    case Kind::kUnknownCommand: c.command(  /* 4 is RENEW */ static_cast<std::uint8_t>(std::uniform_int_distribution<int>(5, 255)(rng))); break;
     case Kind::kUnknownController: c.controller(static_cast<std::uint8_t>(std::uniform_int_distribution<int>(4, 255)(rng))); break;
   }
   return c;

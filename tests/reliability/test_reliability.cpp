@@ -132,7 +132,7 @@ TEST_F(Reliability, CommandStormIsAnsweredCommandByCommand) {
   start_gateway({"--summary", path("gw.json")});
   start_control({"--summary", path("ctl.json"), "--controller", "linear-small"});
   ASSERT_EQ(cmd({"stand"}), 0);
-  ASSERT_EQ(cmd({"walk"}), 0);
+  ASSERT_EQ(cmd({"walk"}), 0);  // one 2 s lease, no renewals: the counts below are the storm's and these two
   std::this_thread::sleep_for(std::chrono::seconds(1));  // a fixed second of walking before the RSS baseline (no state)
   const long rss_before = rss_kib(control_->pid());
 
@@ -210,7 +210,7 @@ TEST_F(Reliability, SoakWalksWithFlatMemoryNoLossNoMissButTheMachines) {
   start_control({"--summary", path("ctl.json"), "--event-log", path("ctl.events")});
   ASSERT_EQ(cmd({"stand"}), 0);
   // A walk lease covering the whole soak (the default of 60 s would stop a 10-minute one).
-  ASSERT_EQ(cmd({"walk", "--step-length", "0.005", "--for", std::to_string(static_cast<int>(duration) + 60)}), 0);
+  ASSERT_EQ(cmd({"walk", "--background", "--step-length", "0.005", "--for", std::to_string(static_cast<int>(duration) + 60)}), 0);
   const double warm_up = std::min(10.0, duration / 4);
   struct Point { double t; long gw, ctl; };
   std::vector<Point> pts;
@@ -284,7 +284,7 @@ TEST_F(Reliability, RecorderGetsEveryStabilitySampleOfARun) {
   start_gateway({"--wait-subscribers", "2"});
   start_control({"--duration", "5", "--summary", path("ctl.json")});
   ASSERT_EQ(cmd({"stand"}), 0);
-  ASSERT_EQ(cmd({"walk"}), 0);
+  ASSERT_EQ(cmd({"walk", "--for", "600", "--background"}), 0);
   ASSERT_EQ(control_->wait(std::chrono::seconds(20)).value_or(-1), 0) << control_->stderr_text();
   // The control service waited for the acknowledgments: the recorder has every sample, and writes
   // (and flushes) a line for each. Wait for the lines of all of them before stopping it.
@@ -317,7 +317,7 @@ TEST_F(Reliability, RecordingKilledWithSigkillIsCompleteUpToItsLastLine) {
   start_gateway({"--wait-subscribers", "2"});
   start_control();
   ASSERT_EQ(cmd({"stand"}), 0);
-  ASSERT_EQ(cmd({"walk"}), 0);
+  ASSERT_EQ(cmd({"walk", "--for", "600", "--background"}), 0);
   // Recording: killed once it has more than 100 lines (the count checked below; ~2 s at 50 Hz).
   ASSERT_TRUE(wait_until([&] { return read_recording(csv).seq.size() > 100u; }, std::chrono::seconds(10), milliseconds(50)))
       << "the recorder wrote no more than 100 lines within 10 s of the walk";

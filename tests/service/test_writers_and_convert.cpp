@@ -91,10 +91,23 @@ TEST(GaitCommandLease, ZeroIsTheDocumentedDefaultNotForever) {
   GaitRequest r;
   EXPECT_EQ(decode_gait_command(walk(0.0), r), "");
   EXPECT_EQ(r.lease, kDefaultWalkLease);
-  EXPECT_EQ(kDefaultWalkLease, 60.0);  // docs, GaitCommand.idl and hexapod_cmd --help say so
+  EXPECT_EQ(kDefaultWalkLease, 2.0);  // docs and GaitCommand.idl say so
+  EXPECT_FALSE(r.renew);
   EXPECT_EQ(decode_gait_command(walk(2.0), r), "");
   EXPECT_EQ(r.lease, 2.0);
   EXPECT_EQ(decode_gait_command(walk(kMaxWalkLease), r), "");
+}
+
+TEST(GaitCommandLease, RenewIsAWalkRequestMarkedAsRenewalWithItsLease) {
+  GaitRequest r;
+  auto m = walk(1.5);
+  m.command(hexapod_msgs::msg::GaitCommand_Constants::RENEW);
+  EXPECT_EQ(decode_gait_command(m, r), "");
+  EXPECT_TRUE(r.renew);
+  EXPECT_EQ(r.type, GaitCommandType::kWalk);
+  EXPECT_EQ(r.lease, 1.5);
+  m.command(5);
+  EXPECT_NE(decode_gait_command(m, r).find("RENEW 4"), std::string::npos);
 }
 
 TEST(GaitCommandLease, NegativeNonFiniteAndTooLongLeasesAreRefused) {

@@ -1,5 +1,5 @@
-// The control's policy without DDS: repeated stamps, dt from the stamps, the walk lease on the
-// robot clock, cmd_vel, the hardware fault latch from the gateway's status, the fault priority of
+// The control's policy without DDS: repeated stamps, dt from the stamps, the walk lease and its
+// renewals, cmd_vel, the hardware fault latch from the gateway's status, the fault priority of
 // the GaitState and the verdict throttle. Times and stamps are given, so nothing here waits.
 #include <cmath>
 #include <limits>
@@ -23,22 +23,26 @@ class Supervisor : public ::testing::Test {
   // One period of the loop: the IMU of the period, then its joint state (lockstep order).
   ControlSupervisor::Answer period(int k) {
     const double now = T * k;
+    now_ = now;
     sup_.imu(now, now, 0.0, 0.0);
     const auto a = sup_.joint_state(now, k * kT_ns, q_, goal_, s_);
     q_ = goal_;
     return a;
   }
-  std::string command(GaitCommandType type, double lease = kDefaultWalkLease, std::uint32_t id = 1) {
+  std::string command(GaitCommandType type, double lease = kDefaultWalkLease, std::uint32_t id = 1, bool renew = false) {
     GaitRequest r;
     r.type = type;
+    r.renew = renew;
     r.params = {0.04, 0.03, 1.6};
     r.controller = ControllerMode::kLinearSmall;
     r.lease = lease;
     Refusal kind = Refusal::kNone;
-    return sup_.command(id, r, "", kind);
+    return sup_.command(now_, id, r, "", kind);
   }
+  std::string renew(std::uint32_t id, double lease = kDefaultWalkLease) { return command(GaitCommandType::kWalk, lease, id, true); }
 
   ControlSupervisor sup_;
+  double now_ = 0.0;  // s: the last period's
   JointVector q_{}, goal_{};
   Stability s_;
 };
@@ -61,11 +65,11 @@ TEST_F(Supervisor, TheRobotClockSumsTheStampStepsAndAJumpCountsOnePeriod) {
   EXPECT_NEAR(sup_.robot_time(), 5 * T, 1e-12);
 }
 
-TEST_F(Supervisor, AWalkLeaseRunsOutOnTheRobotClockAndStops) {
+TEST_F(Supervisor, AWalkLeaseRunsOutAndStops) {
   ASSERT_EQ(command(GaitCommandType::kStand), "");
   ASSERT_EQ(command(GaitCommandType::kWalk, 0.5, 2), "");
   int k = 0;
-  for (; k < 24; ++k) period(k);  // 0.48 s of robot time
+  for (; k < 24; ++k) period(k);  // 0.48 s
   EXPECT_EQ(sup_.leases_expired(), 0u);
   for (; k < 27; ++k) period(k);
   EXPECT_EQ(sup_.leases_expired(), 1u);  // the STOP is in: the gait ends its cycle at the next safe phase
@@ -80,14 +84,14 @@ TEST_F(Supervisor, CmdVelWalksAtTheTwistAndAZeroTwistOrANonFiniteComponentDoesNo
   ASSERT_EQ(command(GaitCommandType::kStand), "");
   for (int k = 0; k < 5; ++k) period(k);
   Refusal kind = Refusal::kNone;
-  EXPECT_EQ(sup_.cmd_vel(0.02, 0.0, 0.0, false, kind), "cmd_vel: a component is not finite");
+  EXPECT_EQ(sup_.cmd_vel(now_, 0.02, 0.0, 0.0, false, kind), "cmd_vel: a component is not finite");
   EXPECT_EQ(sup_.core().gait().phase(), GaitPhase::kStand);
-  EXPECT_EQ(sup_.cmd_vel(0.02, 0.0, 0.0, true, kind), "");
+  EXPECT_EQ(sup_.cmd_vel(now_, 0.02, 0.0, 0.0, true, kind), "");
   EXPECT_TRUE(sup_.core().gait().params().by_velocity);
   EXPECT_DOUBLE_EQ(sup_.core().gait().params().twist.vx, 0.02);
-  EXPECT_NE(sup_.cmd_vel(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0, true, kind), "");  // the gait refuses it
-  EXPECT_EQ(sup_.cmd_vel(0.0, 0.0, 0.0, true, kind), "");  // STOP
-  // A cmd_vel walk lives kCmdVelTimeout of robot time unless renewed.
+  EXPECT_NE(sup_.cmd_vel(now_, std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0, true, kind), "");  // the gait refuses it
+  EXPECT_EQ(sup_.cmd_vel(now_, 0.0, 0.0, 0.0, true, kind), "");  // STOP
+  // A cmd_vel walk lives kCmdVelTimeout unless renewed.
   for (int k = 5; k < 5 + static_cast<int>(kCmdVelTimeout / T) + 2; ++k) period(k);
   EXPECT_EQ(sup_.leases_expired(), 0u);  // the zero Twist had ended the lease already
 }
@@ -102,7 +106,7 @@ TEST_F(Supervisor, TheGatewaysErrorLatchesAHardwareFaultThatRefusesStandAndWalkU
   EXPECT_TRUE(sup_.changed());
   EXPECT_EQ(command(GaitCommandType::kWalk, kDefaultWalkLease, 2), "hardware fault: gateway: servo FR2_femur: overload");
   Refusal kind = Refusal::kNone;
-  EXPECT_NE(sup_.cmd_vel(0.02, 0.0, 0.0, true, kind), "");
+  EXPECT_NE(sup_.cmd_vel(now_, 0.02, 0.0, 0.0, true, kind), "");
   EXPECT_EQ(kind, Refusal::kHardwareFault);
   const GaitReport r = sup_.report();
   EXPECT_STREQ(r.fault, "gateway: servo FR2_femur: overload");
@@ -140,6 +144,64 @@ TEST_F(Supervisor, AStormOfCommandsGetsOneVerdictAPeriodCarryingTheLatest) {
   EXPECT_TRUE(sup_.verdict_due(0.02));
   EXPECT_EQ(sup_.report().last_command_id, 3u);
   EXPECT_FALSE(sup_.verdict_due(1.0));      // nothing pending
+}
+
+// A RENEW of the running walk's id extends its lease and changes nothing else; a walk with
+// renewals keeps walking, and the lease runs out one lease after the last renewal.
+TEST_F(Supervisor, RenewalsExtendTheRunningWalkAndItStopsOneLeaseAfterTheLast) {
+  ASSERT_EQ(command(GaitCommandType::kStand), "");
+  ASSERT_EQ(command(GaitCommandType::kWalk, 0.5, 7), "");
+  int k = 0;
+  for (; k < 100; ++k) {  // 2 s: four leases' worth, renewed every 0.2 s
+    period(k);
+    if (k % 10 == 9) {
+      ASSERT_EQ(renew(7, 0.5), "") << "at " << now_ << " s";
+    }
+  }
+  EXPECT_EQ(sup_.leases_expired(), 0u);
+  EXPECT_EQ(sup_.renewals(), 10u);
+  EXPECT_TRUE(sup_.core().gait().walking());
+  for (; k < 124; ++k) period(k);  // 0.48 s after the last renewal (at 1.98 s)
+  EXPECT_EQ(sup_.leases_expired(), 0u);
+  for (; k < 128; ++k) period(k);
+  EXPECT_EQ(sup_.leases_expired(), 1u);
+}
+
+// A renewal never restarts a walk: not after a STOP, not after its lease ran out, not with an
+// id the control service never accepted (a sender of a walk before this control restarted).
+TEST_F(Supervisor, ARenewalOfAWalkThatIsNotRunningIsRefused) {
+  ASSERT_EQ(command(GaitCommandType::kStand), "");
+  EXPECT_NE(renew(9), "");  // never walked
+  ASSERT_EQ(command(GaitCommandType::kWalk, 0.5, 9), "");
+  EXPECT_NE(renew(10), "");  // another id
+  EXPECT_EQ(renew(9), "");
+  ASSERT_EQ(command(GaitCommandType::kStop, kDefaultWalkLease, 11), "");
+  const std::string why = renew(9);
+  EXPECT_NE(why.find("no walk with this id is running"), std::string::npos) << why;
+  int k = 0;
+  for (; k < 200 && sup_.core().gait().phase() != GaitPhase::kStand; ++k) period(k);
+  ASSERT_EQ(sup_.core().gait().phase(), GaitPhase::kStand);
+  ASSERT_EQ(command(GaitCommandType::kWalk, 0.2, 12), "");
+  const int end = k + 20;
+  for (; k < end; ++k) period(k);  // 0.4 s: the lease ran out
+  EXPECT_EQ(sup_.leases_expired(), 1u);
+  EXPECT_NE(renew(12), "");
+}
+
+// The lease is on the caller's clock, not the robot's: joint states whose stamps advance 10 ms a
+// period while 20 ms pass (a lockstep simulation at half speed) end a 0.5 s walk after 0.5 s.
+TEST_F(Supervisor, TheLeaseRunsOnTheCallersClockNotTheStamps) {
+  ASSERT_EQ(command(GaitCommandType::kStand), "");
+  ASSERT_EQ(command(GaitCommandType::kWalk, 0.5, 3), "");
+  int k = 0;
+  for (; k < 27; ++k) {
+    now_ = T * k;
+    sup_.imu(now_, now_, 0.0, 0.0);
+    sup_.joint_state(now_, k * kT_ns / 2, q_, goal_, s_);
+    q_ = goal_;
+  }
+  EXPECT_EQ(sup_.leases_expired(), 1u);
+  EXPECT_LT(sup_.robot_time(), 0.3);
 }
 
 }  // namespace

@@ -2,8 +2,11 @@
 // gives the test a DDS participant of its own (the loopback profile) to watch and command them.
 #pragma once
 
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdlib>
+#include <mutex>
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,6 +32,15 @@ inline std::string bin(const char* name) { return std::string(HEXAPOD_BIN_DIR) +
 
 class RobotFixture : public ::testing::Test {
  protected:
+  ~RobotFixture() override {
+    {
+      std::lock_guard<std::mutex> lock(renew_mutex_);
+      renew_stop_ = true;
+    }
+    renew_cv_.notify_all();
+    if (renewer_.joinable()) renewer_.join();
+  }
+
   void SetUp() override {
     domain_ = dds::test::random_domain();
     setenv("ROS_DOMAIN_ID", std::to_string(domain_).c_str(), 1);
@@ -79,14 +91,46 @@ class RobotFixture : public ::testing::Test {
     m.step_height(0.03);
     m.period(period);
     m.command_id(id);
+    renew_id_ = 0;  // any command ends the renewals of the last walk
     gait_writer_->write(m);
     hexapod_msgs::msg::GaitState g;
     while (std::chrono::steady_clock::now() < end) {
       while (verdicts_->take_latest(g))
-        if (g.last_command_id() == id) return std::make_pair(g.last_command_accepted(), g.reason());
+        if (g.last_command_id() == id) {
+          if (command == 1 && g.last_command_accepted()) renew(id);
+          return std::make_pair(g.last_command_accepted(), g.reason());
+        }
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     return std::nullopt;
+  }
+
+  // As an operator's hexapod_cmd walk --for: the accepted walk `id` is renewed (RENEW, its id,
+  // a 2 s lease) every 0.5 s until another command goes out, the control refuses a renewal
+  // (the walk ended: a fault hold, a restart) or the test ends.
+  void renew(std::uint32_t id) {
+    renew_id_ = id;
+    if (renewer_.joinable()) return;
+    renewer_ = std::thread([this] {
+      auto states = ctx_->create_reader<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.reader);
+      hexapod_msgs::msg::GaitState g;
+      std::unique_lock<std::mutex> lock(renew_mutex_);
+      while (!renew_cv_.wait_for(lock, milliseconds(500), [this] { return renew_stop_; })) {
+        std::uint32_t walk = renew_id_;
+        while (states.take_latest(g))
+          if (walk != 0 && g.last_command_id() == walk && !g.last_command_accepted()) {
+            std::uint32_t expected = walk;
+            renew_id_.compare_exchange_strong(expected, 0);  // a newer walk's id stays
+            walk = 0;
+          }
+        if (walk == 0) continue;
+        hexapod_msgs::msg::GaitCommand m;
+        m.command(hexapod_msgs::msg::GaitCommand_Constants::RENEW);
+        m.command_id(walk);
+        m.lease_duration(2.0);
+        gait_writer_->write(m);
+      }
+    });
   }
 
   // True once n readers of gait_command (the control service, a recorder ...) have matched.
@@ -122,6 +166,11 @@ class RobotFixture : public ::testing::Test {
   std::unique_ptr<dds::Writer<hexapod_msgs::msg::GaitCommand>> gait_writer_;
   std::unique_ptr<dds::Reader<hexapod_msgs::msg::GaitState>> verdicts_;
   std::unique_ptr<Child> gateway_, control_;
+  std::thread renewer_;
+  std::atomic<std::uint32_t> renew_id_{0};
+  std::mutex renew_mutex_;
+  std::condition_variable renew_cv_;
+  bool renew_stop_ = false;
 };
 
 }  // namespace hexapod::system_test

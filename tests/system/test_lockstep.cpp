@@ -21,7 +21,7 @@ class Lockstep : public RobotFixture {
     auto gait = ctx_->create_reader<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.reader);
     EXPECT_EQ(cmd({"stand"}), 0);
     // Lockstep loopback runs ~80x real time: a lease of simulated seconds lasts under a minute.
-    EXPECT_EQ(cmd({"walk", "--for", "3600"}), 0);
+    EXPECT_EQ(cmd({"walk", "--background", "--for", "3600"}), 0);
     hexapod_msgs::msg::GaitState g;
     std::string fault;
     auto watch_for = [&](std::chrono::milliseconds d) {

@@ -27,7 +27,7 @@ TEST_F(Loop, WalkCommandCyclesThroughTheGaitStepsAndTheMonitorSeesIt) {
   start_gateway();
   start_control();
   ASSERT_EQ(cmd({"stand"}), 0);
-  ASSERT_EQ(cmd({"walk", "--controller", "linear-small", "--gait-period", "0.8"}), 0);
+  ASSERT_EQ(cmd({"walk", "--for", "600", "--background", "--controller", "linear-small", "--gait-period", "0.8"}), 0);
   // The monitor runs past many participant announcement periods (250 ms in the profiles): a
   // discovery packet lost under load is repeated within it.
   Child monitor(
@@ -155,7 +155,7 @@ TEST_F(Loop, KilledGatewayIsReportedWithinTwoDeadlinesAndARestartRecovers) {
   start_gateway();
   start_control();
   ASSERT_EQ(cmd({"stand"}), 0);
-  ASSERT_EQ(cmd({"walk"}), 0);
+  ASSERT_EQ(cmd({"walk", "--for", "600", "--background"}), 0);
   {  // The kill lands on a walk: the control computes stability from the gateway's joint states.
     hexapod_msgs::msg::StabilityState walking;
     ASSERT_TRUE(wait_until([&] { return stability.take_latest(walking) && walking.phase() >= 2 && walking.phase() <= 4; },
@@ -194,7 +194,7 @@ TEST_F(Loop, KilledGatewayIsReportedWithinTwoDeadlinesAndARestartRecovers) {
   hold_for(milliseconds(300));  // fixed: the gait must NOT resume by itself within it
   ASSERT_TRUE(stability.take_latest(s));
   EXPECT_EQ(s.phase(), 5);
-  ASSERT_EQ(cmd({"walk"}), 0);
+  ASSERT_EQ(cmd({"walk", "--for", "600", "--background"}), 0);
   ASSERT_TRUE(wait_until([&] { return stability.take_latest(s) && s.phase() >= 2 && s.phase() <= 4; }, std::chrono::seconds(10)))
       << "no walking stability within 10 s of the new walk command (phase " << int{s.phase()} << ")";
   EXPECT_GE(s.phase(), 2);
@@ -210,7 +210,7 @@ TEST_F(Loop, KilledControlSendsTheGatewayToItsSafeStateAndARestartRecovers) {
   start_gateway();
   start_control();
   ASSERT_EQ(cmd({"stand"}), 0);
-  ASSERT_EQ(cmd({"walk", "--gait-period", "0.8"}), 0);
+  ASSERT_EQ(cmd({"walk", "--for", "600", "--background", "--gait-period", "0.8"}), 0);
   const RobotModel model = load_robot_model(HEXAPOD_DEFAULT_ROBOT_FILE);
   JointVector stand{};
   standing_pose(model, stand);
@@ -254,7 +254,7 @@ TEST_F(Loop, KilledControlSendsTheGatewayToItsSafeStateAndARestartRecovers) {
 
   start_control();  // a new control service takes over (gait state starts relaxed: stand again)
   ASSERT_EQ(cmd({"stand"}), 0);
-  ASSERT_EQ(cmd({"walk", "--gait-period", "0.8"}), 0);
+  ASSERT_EQ(cmd({"walk", "--for", "600", "--background", "--gait-period", "0.8"}), 0);
   double moved = 0.0;
   ASSERT_TRUE(wait_until(
       [&] {

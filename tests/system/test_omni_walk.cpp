@@ -61,7 +61,7 @@ class OmniWalk : public RobotFixture {
     const Eigen::Quaterniond q0 = orientation(truth);
     const Eigen::Vector3d p0(truth.body_position()[0], truth.body_position()[1], truth.body_position()[2]);
     auto args = walk_args;
-    args.insert(args.begin(), "walk");
+    args.insert(args.begin(), {"walk", "--background"});  // renews for --for of robot time, then STOP
     std::string err;
     EXPECT_EQ(cmd(args, &err), 0) << err;
     double last_yaw = 0.0;

@@ -8,8 +8,11 @@
 //                 tick; otherwise dt from the stamps (a jump or a gateway restart: one period), the
 //                 robot clock, the walk lease (an expired WALK stops at the next safe phase), a tick
 //   gait command  admission by the faults (sensor_watch.hpp), then the gait's own checks; an
-//                 accepted WALK starts or renews its lease, anything else ends it
+//                 accepted WALK starts a lease, a RENEW of the running walk's id extends it (and
+//                 nothing else: a renewal never restarts a walk), anything else ends it
 //   cmd_vel       a WALK at the Twist on a lease of kCmdVelTimeout; a zero Twist stops
+// Leases run on the caller's clock (now, s): a walk needs a live sender, whatever the robot's
+// clock does (a lockstep simulation runs faster or slower than the wall).
 //   gateway       its status at ERROR latches a hardware fault: the gait holds, STAND and WALK are
 //                 refused until the status clears, walking resumes only on a new command
 //   GaitState     the fault by priority: hardware, then missing sensor data, then the gait's own;
@@ -24,17 +27,19 @@
 
 namespace hexapod::supervisor {
 
-// WALK leases (GaitCommand.lease_duration), s: 0 on the wire means kDefaultWalkLease.
-inline constexpr double kDefaultWalkLease = 60.0;
-inline constexpr double kMaxWalkLease = 3600.0;
-// cmd_vel: a Twist walks for this long (s, robot clock) unless another renews it.
+// WALK leases (GaitCommand.lease_duration), s: 0 on the wire means kDefaultWalkLease. A few
+// seconds at most: an operator whose link drops stops the robot within one lease.
+inline constexpr double kDefaultWalkLease = 2.0;
+inline constexpr double kMaxWalkLease = 5.0;
+// cmd_vel: a Twist walks for this long (s) unless another renews it.
 inline constexpr double kCmdVelTimeout = 0.5;
 
 struct GaitRequest {
   GaitCommandType type = GaitCommandType::kStand;
   GaitParams params;
   ControllerMode controller = ControllerMode::kNone;
-  double lease = kDefaultWalkLease;  // WALK: s, the wire's 0 resolved to kDefaultWalkLease
+  double lease = kDefaultWalkLease;  // WALK, RENEW: s, the wire's 0 resolved to kDefaultWalkLease
+  bool renew = false;                // RENEW (type kWalk): extend the lease of the walk with this id
 };
 
 // What the GaitState carries.
@@ -68,12 +73,12 @@ class ControlSupervisor {
   // last tick's goal stands; s untouched).
   Answer joint_state(double now, std::int64_t stamp_ns, const JointVector& q, JointVector& goal, Stability& s);
 
-  // A gait command: id from the wire, req decoded (decode_error empty) or not. Returns the
+  // A gait command at now: id from the wire, req decoded (decode_error empty) or not. Returns the
   // refusal's text, empty when accepted, and its kind; recorded as the last verdict.
-  std::string command(std::uint32_t id, const GaitRequest& req, const std::string& decode_error, Refusal& kind);
-  // A cmd_vel Twist (m/s, m/s, rad/s in base_link); finite: its other components are finite.
-  // Returns the refusal's text, empty when accepted; not a verdict (counted by the caller).
-  std::string cmd_vel(double vx, double vy, double yaw_rate, bool finite, Refusal& kind);
+  std::string command(double now, std::uint32_t id, const GaitRequest& req, const std::string& decode_error, Refusal& kind);
+  // A cmd_vel Twist at now (m/s, m/s, rad/s in base_link); finite: its other components are
+  // finite. Returns the refusal's text, empty when accepted; not a verdict (counted by the caller).
+  std::string cmd_vel(double now, double vx, double vy, double yaw_rate, bool finite, Refusal& kind);
 
   // This robot's gateway status: ERROR (error) with its message. True when the fault latch changed.
   bool gateway_status(bool error, const std::string& message);
@@ -98,10 +103,12 @@ class ControlSupervisor {
   std::uint64_t ticks() const { return ticks_; }
   std::uint64_t repeated_states() const { return repeated_; }
   std::uint64_t leases_expired() const { return leases_expired_; }
+  std::uint64_t renewals() const { return renewals_; }
   double robot_time() const { return robot_time_; }  // s: the joint states' stamp steps summed
 
  private:
-  std::string apply(const GaitRequest& req, Refusal& kind);
+  std::string apply(double now, const GaitRequest& req, Refusal& kind);
+  std::string renew(double now, std::uint32_t id, double lease, Refusal& kind);
 
   const RobotModel& model_;
   ControlCore core_;
@@ -110,7 +117,8 @@ class ControlSupervisor {
   double gamma_ = 0.0, beta_ = 0.0;
   std::int64_t last_stamp_ns_ = -1;
   double robot_time_ = 0.0;
-  double lease_end_ = -1.0;  // robot_time at which the walk stops; < 0: no walk lease running
+  double lease_end_ = -1.0;     // now at which the walk stops; < 0: no walk lease running
+  std::uint32_t walk_id_ = 0;   // the running walk's command id (0: none, or cmd_vel's)
   bool hw_fault_ = false;
   std::string hw_fault_reason_;  // the gait holds a pointer to it: only reassigned with core_.sensor_fault()
   SensorFault sensor_fault_ = SensorFault::kNone;
@@ -121,7 +129,7 @@ class ControlSupervisor {
   std::string last_reason_;
   bool verdict_pending_ = false;
   double last_verdict_ = -1.0;
-  std::uint64_t ticks_ = 0, repeated_ = 0, leases_expired_ = 0;
+  std::uint64_t ticks_ = 0, repeated_ = 0, leases_expired_ = 0, renewals_ = 0;
 };
 
 }  // namespace hexapod::supervisor
