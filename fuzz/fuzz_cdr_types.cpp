@@ -48,7 +48,7 @@ const Fn kTypes[] = {
     one<hexapod_msgs::msg::StabilityState>,    one<hexapod_msgs::msg::GaitCommand>,
     one<hexapod_msgs::msg::GaitState>,         one<hexapod_msgs::msg::SimTruth>,
     one<std_msgs::msg::String>,                one<tf2_msgs::msg::TFMessage>,
-    one<visualization_msgs::msg::MarkerArray>,
+    one<visualization_msgs::msg::MarkerArray>, one<hexapod_msgs::msg::GatewayStatus>,
 };
 
 }  // namespace

@@ -30,4 +30,5 @@ set(HEXAPOD_IDL_FILES
   hexapod_msgs/msg/StabilityState.idl
   hexapod_msgs/msg/GaitCommand.idl
   hexapod_msgs/msg/GaitState.idl
-  hexapod_msgs/msg/SimTruth.idl)
+  hexapod_msgs/msg/SimTruth.idl
+  hexapod_msgs/msg/GatewayStatus.idl)

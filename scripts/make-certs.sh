@@ -197,7 +197,7 @@ rule() {  # rule "publish topics" "subscribe topics"
   echo "      </allow_rule>"
 }
 VIEW_TOPICS="robot_description tf tf_static stability_markers"  # hexapod_state_publisher's
-ALL_TOPICS="joint_states imu joint_commands stability gait_state diagnostics sim_truth $VIEW_TOPICS"
+ALL_TOPICS="joint_states imu joint_commands stability gait_state gateway_status diagnostics sim_truth $VIEW_TOPICS"
 grant() {  # grant NAME "publish" "subscribe"
   subject="$(openssl x509 -in "$OUT/$1/$1.pem" -noout -subject -nameopt RFC2253 | sed 's/^subject=//')"
   echo "    <grant name=\"$1\">"
@@ -228,8 +228,8 @@ sign() {  # sign XML P7S: S/MIME signed by the permissions CA itself
 }
 for id in $IDENTITIES; do
   case "$id" in
-    gateway) permissions gateway "joint_states imu diagnostics sim_truth" "joint_commands gait_state" ;;
-    control) permissions control "joint_commands stability gait_state diagnostics" "joint_states imu gait_command cmd_vel diagnostics" ;;
+    gateway) permissions gateway "joint_states imu gateway_status diagnostics sim_truth" "joint_commands gait_state" ;;
+    control) permissions control "joint_commands stability gait_state diagnostics" "joint_states imu gateway_status gait_command cmd_vel" ;;
     monitor) permissions monitor "" "$ALL_TOPICS" ;;
     operator) permissions operator "gait_command cmd_vel" "$ALL_TOPICS" ;;
     state_publisher) permissions state_publisher "$VIEW_TOPICS" "joint_states imu stability" ;;

@@ -35,6 +35,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "${idl_pkg_dir}:msg/GaitCommand.idl"
   "${idl_pkg_dir}:msg/GaitState.idl"
   "${idl_pkg_dir}:msg/SimTruth.idl"
+  "${idl_pkg_dir}:msg/GatewayStatus.idl"
   DEPENDENCIES builtin_interfaces geometry_msgs std_msgs)
 
 if(rosidl_default_generators_FOUND)

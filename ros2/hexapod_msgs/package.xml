@@ -8,7 +8,7 @@
   <!-- 0.5.0: GAIT_RIPPLE and GAIT_WAVE, GaitState.gait and PHASE_STEP_IN, PHASE_WALKING, PHASE_STEP_OUT,
        StabilityState.supporting_legs (wire change: ripple and wave gaits). -->
   <!-- 0.4.0: GaitCommand.motion, linear_x, linear_y, angular_z, gait (wire change: walking in any direction). -->
-  <!-- 0.6.0: GaitCommand RENEW (4); lease_duration at most 5 s, 2 s by default (same layout). -->
+  <!-- 0.6.0: GaitCommand RENEW (4); lease_duration at most 5 s, 2 s by default (same layout); GatewayStatus (the gateway's fault contract). -->
   <description>
     Message types of the hexapod-dds robot (joint commands, stability, gait command and state,
     simulation ground truth), built from the project's own idl/hexapod_msgs/msg/*.idl so that

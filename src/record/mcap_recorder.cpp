@@ -156,6 +156,8 @@ McapRecorder::McapRecorder(const dds::ContextOptions& options, mcap::Writer& out
       p::kStability.writer);
   add(std::common_type<hexapod_msgs::msg::GaitState>{}, t::kGaitState, "hexapod_msgs/msg/GaitState", reliable,
       p::kState.writer);
+  add(std::common_type<hexapod_msgs::msg::GatewayStatus>{}, t::kGatewayStatus, "hexapod_msgs/msg/GatewayStatus", reliable,
+      p::kState.writer);
   add(std::common_type<diagnostic_msgs::msg::DiagnosticArray>{}, t::kDiagnostics, "diagnostic_msgs/msg/DiagnosticArray",
       reliable, p::kDiagnostics.writer);
   // hexapod_state_publisher's topics, so a recording opens in Foxglove's 3D panel as the live robot.

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   namespace dds = hexapod::dds;
   namespace mcap = hexapod::mcap;
   CLI::App app{"hexapod_record: records every topic of one robot (joint_states, imu, joint_commands, gait_command,\n"
-               "stability, gait_state, sim_truth, /diagnostics, and robot_description, /tf, /tf_static and\n"
+               "stability, gait_state, gateway_status, sim_truth, /diagnostics, and robot_description, /tf, /tf_static and\n"
                "stability_markers of hexapod_state_publisher) into an MCAP file until --duration ends or\n"
                "SIGINT/SIGTERM. Prints the messages and lost samples per topic at the end."};
   CommonOptions common;

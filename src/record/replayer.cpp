@@ -61,6 +61,7 @@ Factory factory_of(const std::string& type) {
   if (type == "hexapod_msgs/msg/GaitCommand") return factory<hexapod_msgs::msg::GaitCommand>();
   if (type == "hexapod_msgs/msg/StabilityState") return factory<hexapod_msgs::msg::StabilityState>();
   if (type == "hexapod_msgs/msg/GaitState") return factory<hexapod_msgs::msg::GaitState>();
+  if (type == "hexapod_msgs/msg/GatewayStatus") return factory<hexapod_msgs::msg::GatewayStatus>();
   if (type == "diagnostic_msgs/msg/DiagnosticArray") return factory<diagnostic_msgs::msg::DiagnosticArray>();
   if (type == "std_msgs/msg/String") return factory<std_msgs::msg::String>();
   if (type == "tf2_msgs/msg/TFMessage") return factory<tf2_msgs::msg::TFMessage>();

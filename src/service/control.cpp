@@ -41,7 +41,7 @@ struct ControlService::Impl {
         imu_reader(dds.create_reader<sensor_msgs::msg::Imu>(topics::kImu, profiles::kSensorStream.reader,
                                                             {{}, {}, [this] { on_imu(); }, {}})),
         gait_reader(dds.create_reader<hexapod_msgs::msg::GaitCommand>(topics::kGaitCommand, profiles::kGaitCommand.reader)),
-        diag_reader(dds.create_reader<diagnostic_msgs::msg::DiagnosticArray>(topics::kDiagnostics, profiles::kDiagnostics.reader)),
+        status_reader(dds.create_reader<hexapod_msgs::msg::GatewayStatus>(topics::kGatewayStatus, profiles::kState.reader)),
         twist_reader(dds.create_reader<geometry_msgs::msg::Twist>(topics::kCmdVel, profiles::kCmdVelReader)),
         cmd_writer(dds.create_writer<hexapod_msgs::msg::JointCommand>(topics::kJointCommands, profiles::kCommandStream.writer)),
         stability_writer(dds.create_writer<hexapod_msgs::msg::StabilityState>(topics::kStability, profiles::kStability.writer)),
@@ -85,7 +85,7 @@ struct ControlService::Impl {
   dds::Reader<sensor_msgs::msg::JointState> js_reader;
   dds::Reader<sensor_msgs::msg::Imu> imu_reader;
   dds::Reader<hexapod_msgs::msg::GaitCommand> gait_reader;
-  dds::Reader<diagnostic_msgs::msg::DiagnosticArray> diag_reader;
+  dds::Reader<hexapod_msgs::msg::GatewayStatus> status_reader;  // this robot's gateway: the fault contract
   dds::Reader<geometry_msgs::msg::Twist> twist_reader;
   dds::Writer<hexapod_msgs::msg::JointCommand> cmd_writer;
   dds::Writer<hexapod_msgs::msg::StabilityState> stability_writer;
@@ -112,8 +112,7 @@ struct ControlService::Impl {
   bool js_pending = false;          // a joint state taken, not yet answered (lockstep: its IMU sample to come)
   std::uint64_t js_seq = 0;         // its DDS sequence number, which the command answers
   double gamma = 0.0, beta = 0.0;
-  std::vector<dds::Sample<diagnostic_msgs::msg::DiagnosticArray>> diags;
-  const std::string gateway_status = diagnostic_node(o.common.ros_namespace, "gateway");  // this robot's only
+  std::vector<dds::Sample<hexapod_msgs::msg::GatewayStatus>> statuses;
   const std::string diag_node = diagnostic_node(o.common.ros_namespace, "control");
   diagnostic_msgs::msg::DiagnosticArray diag_out;
   std::vector<hw::DiagStatus> diag_items;
@@ -233,19 +232,16 @@ void ControlService::Impl::handle_joint_state(double now) {
   if (sup.changed()) publish_gait_state();
 }
 
-// Fault policy (docs/hardware.md, ControlSupervisor): the gateway's own status at ERROR (a servo
-// overheating or overloaded) stops the gait in its fault hold, as missing sensor data does.
+// Fault policy (docs/hardware.md, ControlSupervisor): this robot's gateway status with a fault (a
+// servo overheating or overloaded, the backend closed, a second joint-command writer) stops the
+// gait in its fault hold, as missing sensor data does. The topic is the robot's own (its
+// namespace), typed: no /diagnostics text is parsed.
 void ControlService::Impl::watch_gateway() {
-  // /diagnostics is shared by every robot on the domain: every array is looked at (not only the
-  // newest, which may be another robot's), and only this robot's gateway status counts.
-  diags.clear();
-  if (diag_reader.take_all(diags) == 0) return;
-  for (const auto& sample : diags)
-    for (const auto& st : sample.data.status()) {
-      if (st.name() != gateway_status) continue;
-      if (sup.gateway_status(st.level() == static_cast<std::uint8_t>(hw::DiagLevel::kError), st.message()))
-        publish_gait_state();
-    }
+  statuses.clear();
+  status_reader.take_all(statuses);  // each one: a fault that began and ended between two looks still counts
+  for (const auto& st : statuses)
+    if (sup.gateway_status(st.data.fault() != hexapod_msgs::msg::GatewayStatus_Constants::FAULT_NONE, st.data.message()))
+      publish_gait_state();
 }
 
 // The control's own status for people and ROS tools (the gateway's is the one the control obeys).

@@ -52,6 +52,7 @@ struct GatewayService::Impl {
         js_writer(dds.create_writer<sensor_msgs::msg::JointState>(topics::kJointStates, profiles::kSensorStream.writer)),
         imu_writer(dds.create_writer<sensor_msgs::msg::Imu>(topics::kImu, profiles::kSensorStream.writer)),
         diag_writer(dds.create_writer<diagnostic_msgs::msg::DiagnosticArray>(topics::kDiagnostics, profiles::kDiagnostics.writer)),
+        status_writer(dds.create_writer<hexapod_msgs::msg::GatewayStatus>(topics::kGatewayStatus, profiles::kState.writer)),
         cmd_reader(dds.create_reader<hexapod_msgs::msg::JointCommand>(topics::kJointCommands, profiles::kCommandStream.reader,
                                                                      writer_callbacks())),
         core(m, *hw, policy_of(o)) {
@@ -86,6 +87,8 @@ struct GatewayService::Impl {
   dds::Writer<sensor_msgs::msg::JointState> js_writer;
   dds::Writer<sensor_msgs::msg::Imu> imu_writer;
   dds::Writer<diagnostic_msgs::msg::DiagnosticArray> diag_writer;
+  dds::Writer<hexapod_msgs::msg::GatewayStatus> status_writer;  // the control service obeys this one
+  hexapod_msgs::msg::GatewayStatus status;
   RejectionReport rejection_report;
   dds::Reader<hexapod_msgs::msg::JointCommand> cmd_reader;
   std::unique_ptr<dds::Writer<hexapod_msgs::msg::SimTruth>> truth_writer;
@@ -309,6 +312,11 @@ void GatewayService::Impl::publish_diagnostics(const hw::RobotState& s) {
       o.insecure_warning);
   g.level = health.level;
   g.message = health.message;
+  status.header().stamp(dds::ros_now());
+  status.level(static_cast<std::uint8_t>(health.level));
+  status.fault(static_cast<std::uint8_t>(health.fault));
+  status.message(health.message);
+  status_writer.write(status);
   auto kv = [&](const char* k, const std::string& v) { g.values.emplace_back(k, v); };
   kv("cycles", std::to_string(cs.cycles));
   kv("overruns", std::to_string(cs.overruns));

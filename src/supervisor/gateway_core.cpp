@@ -167,9 +167,11 @@ GatewayHealth gateway_health(const GatewayCore& core, const std::string& fault_t
   }
   if (core.faulted()) {  // ERROR means the gait must stop: the control service holds on it
     g.level = hw::DiagLevel::kError;
+    g.fault = GatewayFault::kHardware;
     g.message = "hardware fault, holding the last safe goal: " + fault_text + "; " + g.message;
   } else if (last_read == hw::HwResult::kClosed) {
     g.level = hw::DiagLevel::kError;
+    g.fault = GatewayFault::kBackendClosed;
     g.message += "; backend: closed";
   } else if (last_read != hw::HwResult::kOk) {  // a timeout or a corrupt reply: counted, not a reason to stop
     g.level = hw::DiagLevel::kWarn;
@@ -177,6 +179,7 @@ GatewayHealth gateway_health(const GatewayCore& core, const std::string& fault_t
   }
   if (second_writer) {  // ERROR: the control services hold on it
     g.level = hw::DiagLevel::kError;
+    g.fault = GatewayFault::kSecondWriter;
     g.message = "second joint-command writer, holding the last safe goal: " + writers + "; " + g.message;
   }
   return g;

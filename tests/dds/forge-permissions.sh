@@ -35,7 +35,7 @@ cat > "$OUT/monitor/permissions.xml" <<XML
       <allow_rule>
         <domains><id_range><min>0</min><max>232</max></id_range></domains>
         <publish><topics>$(topics joint_commands stability gait_state diagnostics)</topics></publish>
-        <subscribe><topics>$(topics joint_states imu gait_command cmd_vel diagnostics)</topics></subscribe>
+        <subscribe><topics>$(topics joint_states imu gateway_status gait_command cmd_vel)</topics></subscribe>
       </allow_rule>
       <default>DENY</default>
     </grant>

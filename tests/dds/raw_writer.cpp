@@ -160,7 +160,7 @@ const TopicSpec kTopics[] = {
     {"sim_truth", "hexapod_msgs/msg/SimTruth"},           {"/diagnostics", "diagnostic_msgs/msg/DiagnosticArray"},
     {"cmd_vel", "geometry_msgs/msg/Twist"},               {"robot_description", "std_msgs/msg/String"},
     {"/tf", "tf2_msgs/msg/TFMessage"},                    {"/tf_static", "tf2_msgs/msg/TFMessage"},
-    {"stability_markers", "visualization_msgs/msg/MarkerArray"},
+    {"stability_markers", "visualization_msgs/msg/MarkerArray"}, {"gateway_status", "hexapod_msgs/msg/GatewayStatus"},
 };
 
 // ROS 2 on DDS: pkg/msg/X is pkg::msg::dds_::X_, /a/b is rt/a/b.

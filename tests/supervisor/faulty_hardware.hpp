@@ -18,6 +18,7 @@ class FaultyHardware : public hw::HardwareInterface {
   // Calls at..at+count-1 (0-based, counted from the first call) return r instead.
   void fail_read(std::size_t at, std::size_t count, hw::HwResult r) { read_fault_ = {at, count, r}; }
   void fail_write(std::size_t at, std::size_t count, hw::HwResult r) { write_fault_ = {at, count, r}; }
+  std::size_t reads() const { return reads_; }  // read() calls so far
 
   hw::HwResult start() override { return inner_->start(); }
   hw::HwResult read(double now, hw::RobotState& out) override {

@@ -271,3 +271,37 @@ TEST_F(NoGait, ShutdownStepsToTheStandingPoseRateLimited) {
 
 }  // namespace
 }  // namespace hexapod::supervisor
+
+namespace hexapod::supervisor {
+namespace {
+
+// The gateway's status is the control service's fault contract: ERROR carries its fault kind
+// (GatewayStatus.fault), and nothing below ERROR carries one.
+TEST_F(NoGait, TheGatewaysStatusNamesItsFaultKindOnlyAtError) {
+  core();
+  const JointVector stay = start_;
+  run(10, &stay);
+  GatewayHealth h = gateway_health(core(), "", HwResult::kOk, false, "", "");
+  EXPECT_EQ(h.level, hw::DiagLevel::kOk);
+  EXPECT_EQ(h.fault, GatewayFault::kNone);
+  h = gateway_health(core(), "", HwResult::kTimeout, false, "", "");  // counted, not a reason to stop
+  EXPECT_EQ(h.level, hw::DiagLevel::kWarn);
+  EXPECT_EQ(h.fault, GatewayFault::kNone);
+  h = gateway_health(core(), "", HwResult::kClosed, false, "", "");
+  EXPECT_EQ(h.level, hw::DiagLevel::kError);
+  EXPECT_EQ(h.fault, GatewayFault::kBackendClosed);
+  h = gateway_health(core(), "", HwResult::kOk, true, "2 joint-command writers: a, b", "");
+  EXPECT_EQ(h.level, hw::DiagLevel::kError);
+  EXPECT_EQ(h.fault, GatewayFault::kSecondWriter);
+  EXPECT_NE(h.message.find("2 joint-command writers: a, b"), std::string::npos) << h.message;
+  fake_.fail_read(fake_.reads(), 1, HwResult::kFault);
+  run(1, &stay);
+  ASSERT_TRUE(core().faulted());
+  h = gateway_health(core(), "servo FR2_femur: overload", HwResult::kOk, false, "", "");
+  EXPECT_EQ(h.level, hw::DiagLevel::kError);
+  EXPECT_EQ(h.fault, GatewayFault::kHardware);
+  EXPECT_NE(h.message.find("servo FR2_femur: overload"), std::string::npos) << h.message;
+}
+
+}  // namespace
+}  // namespace hexapod::supervisor

@@ -145,7 +145,8 @@ TEST_F(Malformed, EveryProcessSurvivesMalformedSamplesOnEveryTopicAndCountsThem)
   const auto mon = last_json_line(monitor->stdout_text());
   EXPECT_EQ(gw["commands_lost"], 0);
   EXPECT_GT(rejected_on(gw["samples_rejected"], "rt/hexapod/joint_commands"), 0u) << gw.dump();
-  for (const char* t : {"rt/hexapod/joint_states", "rt/hexapod/imu", "rt/hexapod/gait_command", "rt/hexapod/cmd_vel", "rt/diagnostics"})
+  for (const char* t : {"rt/hexapod/joint_states", "rt/hexapod/imu", "rt/hexapod/gait_command", "rt/hexapod/cmd_vel",
+                        "rt/hexapod/gateway_status"})
     EXPECT_GT(rejected_on(ctl["samples_rejected"], t), 0u) << t << " " << ctl["samples_rejected"].dump();
   // The older and the longer GaitCommand, both WALKs, were refused as samples: no verdict, no walk.
   EXPECT_EQ(ctl["gait_commands"]["received"], 1) << ctl.dump();

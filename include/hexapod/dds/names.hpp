@@ -19,6 +19,7 @@ inline constexpr std::string_view kStability = "stability";           // hexapod
 inline constexpr std::string_view kGaitCommand = "gait_command";      // hexapod_msgs/GaitCommand
 inline constexpr std::string_view kGaitState = "gait_state";          // hexapod_msgs/GaitState
 inline constexpr std::string_view kSimTruth = "sim_truth";            // hexapod_msgs/SimTruth (sim only)
+inline constexpr std::string_view kGatewayStatus = "gateway_status";  // hexapod_msgs/GatewayStatus (the fault contract)
 inline constexpr std::string_view kDiagnostics = "/diagnostics";      // diagnostic_msgs/DiagnosticArray
 inline constexpr std::string_view kCmdVel = "cmd_vel";                // geometry_msgs/Twist (teleop, Nav2)
 // hexapod_state_publisher: what RViz and Foxglove read (tf2's topics are global; frames carry a prefix).

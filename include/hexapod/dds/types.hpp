@@ -16,6 +16,7 @@
 #include "geometry_msgs/msg/Vector3PubSubTypes.h"
 #include "hexapod_msgs/msg/GaitCommandPubSubTypes.h"
 #include "hexapod_msgs/msg/GaitStatePubSubTypes.h"
+#include "hexapod_msgs/msg/GatewayStatusPubSubTypes.h"
 #include "hexapod_msgs/msg/SimTruthPubSubTypes.h"
 #include "hexapod_msgs/msg/JointCommandPubSubTypes.h"
 #include "hexapod_msgs/msg/StabilityStatePubSubTypes.h"
@@ -58,6 +59,7 @@ HEXAPOD_DDS_PUBSUB(hexapod_msgs::msg, StabilityState)
 HEXAPOD_DDS_PUBSUB(hexapod_msgs::msg, GaitCommand)
 HEXAPOD_DDS_PUBSUB(hexapod_msgs::msg, GaitState)
 HEXAPOD_DDS_PUBSUB(hexapod_msgs::msg, SimTruth)
+HEXAPOD_DDS_PUBSUB(hexapod_msgs::msg, GatewayStatus)
 HEXAPOD_DDS_PUBSUB(std_msgs::msg, String)
 HEXAPOD_DDS_PUBSUB(geometry_msgs::msg, Twist)
 HEXAPOD_DDS_PUBSUB(tf2_msgs::msg, TFMessage)

@@ -126,8 +126,11 @@ class GaitStateWatch {
 // The gateway's own status on /diagnostics: its level is a contract, since the control service
 // holds its gait on ERROR (a hardware fault, the backend closed, a second joint-command writer);
 // WARN while commands are not followed or a backend cycle failed.
+// fault (GatewayStatus.FAULT_*): why ERROR, the typed half of the contract; kNone below ERROR.
+enum class GatewayFault : std::uint8_t { kNone = 0, kHardware = 1, kBackendClosed = 2, kSecondWriter = 3 };
 struct GatewayHealth {
   hw::DiagLevel level = hw::DiagLevel::kOk;
+  GatewayFault fault = GatewayFault::kNone;
   std::string message;
 };
 GatewayHealth gateway_health(const GatewayCore& core, const std::string& fault_text, hw::HwResult last_read,
