@@ -39,8 +39,8 @@ ControlSupervisor::Answer ControlSupervisor::joint_state(double now, std::int64_
 }
 
 std::string ControlSupervisor::apply(const GaitRequest& req, Refusal& kind) {
-  kind = admission(req.type, hw_fault_, sensor_fault_);
-  if (kind == Refusal::kHardwareFault) return "hardware fault: " + hw_fault_reason_;
+  kind = admission(req.type, hw_fault_ || writers_fault_, sensor_fault_);
+  if (kind == Refusal::kHardwareFault) return "hardware fault: " + (hw_fault_ ? hw_fault_reason_ : writers_reason_);
   if (kind == Refusal::kSensorMissing) return std::string("sensor data missing: ") + to_string(sensor_fault_);
   const ControllerMode previous = core_.posture().mode();
   core_.set_controller(req.controller);
@@ -51,6 +51,7 @@ std::string ControlSupervisor::apply(const GaitRequest& req, Refusal& kind) {
     return r.why();
   }
   lease_end_ = req.type == GaitCommandType::kWalk ? robot_time_ + req.lease : -1.0;
+  cmd_vel_lease_ = false;  // cmd_vel() sets it again for its own
   return {};
 }
 
@@ -65,8 +66,10 @@ std::string ControlSupervisor::command(std::uint32_t id, const GaitRequest& req,
   return why;
 }
 
-std::string ControlSupervisor::cmd_vel(double vx, double vy, double yaw_rate, bool finite, Refusal& kind) {
+std::string ControlSupervisor::cmd_vel(double vx, double vy, double yaw_rate, bool finite, Refusal& kind,
+                                       bool* lease_started) {
   kind = Refusal::kNone;
+  if (lease_started != nullptr) *lease_started = false;
   if (!finite) return "cmd_vel: a component is not finite";  // the gait checks the three it walks by
   GaitRequest req;
   req.type = vx == 0.0 && vy == 0.0 && yaw_rate == 0.0 ? GaitCommandType::kStop : GaitCommandType::kWalk;
@@ -76,7 +79,13 @@ std::string ControlSupervisor::cmd_vel(double vx, double vy, double yaw_rate, bo
   req.params.gait = core_.gait().kind();  // the gait of the last walk (tripod at first)
   req.controller = core_.posture().mode();
   req.lease = kCmdVelTimeout;
-  return apply(req, kind);
+  const bool running = cmd_vel_lease_ && lease_end_ >= 0.0;  // an expired lease sets lease_end_ < 0
+  std::string why = apply(req, kind);
+  if (why.empty() && req.type == GaitCommandType::kWalk) {
+    cmd_vel_lease_ = true;
+    if (lease_started != nullptr) *lease_started = !running;
+  }
+  return why;
 }
 
 bool ControlSupervisor::gateway_status(bool error, const std::string& message) {
@@ -114,6 +123,35 @@ bool ControlSupervisor::watch_sensors(double now) {
   return true;
 }
 
+bool ControlSupervisor::sensor_writer(SensorStream stream, const SensorWriters::Key& writer, double now) {
+  return (stream == SensorStream::kJointStates ? js_writers_ : imu_writers_).sample(writer, now);
+}
+
+void ControlSupervisor::name_writer(SensorStream stream, const SensorWriters::Key& writer, std::string description) {
+  (stream == SensorStream::kJointStates ? js_writers_ : imu_writers_).name(writer, std::move(description));
+}
+
+bool ControlSupervisor::watch_writers(double now) {
+  js_writers_.update(now);
+  imu_writers_.update(now);
+  const bool conflicted = js_writers_.conflicted() || imu_writers_.conflicted();
+  if (conflicted == writers_fault_) return false;
+  writers_fault_ = conflicted;
+  fault_changed_ = true;
+  if (conflicted) {
+    std::string names;
+    for (const SensorWriters* w : {&js_writers_, &imu_writers_})
+      if (w->conflicted()) names += (names.empty() ? "" : "; ") + w->describe(now);
+    writers_reason_ = "a second gateway on this namespace: " + names;
+    core_.sensor_fault(writers_reason_.c_str());
+    spdlog::error("control: {}: holding the stance (stop the other gateway or give it its own --namespace)",
+                  writers_reason_);
+  } else {
+    spdlog::info("control: one gateway again (was {}); walking resumes on a new command", writers_reason_);
+  }
+  return true;
+}
+
 bool ControlSupervisor::verdict_due(double now) {
   if (!verdict_pending_ || now - last_verdict_ < o_.period) return false;
   last_verdict_ = now;
@@ -122,6 +160,7 @@ bool ControlSupervisor::verdict_due(double now) {
 
 const char* ControlSupervisor::fault_reason() const {
   if (hw_fault_) return hw_fault_reason_.c_str();
+  if (writers_fault_) return writers_reason_.c_str();
   if (sensor_fault_ != SensorFault::kNone) return to_string(sensor_fault_);
   return core_.gait().fault_reason();
 }

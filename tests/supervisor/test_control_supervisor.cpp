@@ -1,6 +1,7 @@
 // The control's policy without DDS: repeated stamps, dt from the stamps, the walk lease on the
-// robot clock, cmd_vel, the hardware fault latch from the gateway's status, the fault priority of
-// the GaitState and the verdict throttle. Times and stamps are given, so nothing here waits.
+// robot clock, cmd_vel and its lease starts, the hardware fault latch from the gateway's status
+// and from a second gateway's sensor writers, the fault priority of the GaitState and the verdict
+// throttle. Times and stamps are given, so nothing here waits.
 #include <cmath>
 #include <limits>
 
@@ -140,6 +141,86 @@ TEST_F(Supervisor, AStormOfCommandsGetsOneVerdictAPeriodCarryingTheLatest) {
   EXPECT_TRUE(sup_.verdict_due(0.02));
   EXPECT_EQ(sup_.report().last_command_id, 3u);
   EXPECT_FALSE(sup_.verdict_due(1.0));      // nothing pending
+}
+
+TEST_F(Supervisor, ACmdVelLeaseStartIsToldOnceUntilTheLeaseEnds) {
+  ASSERT_EQ(command(GaitCommandType::kStand), "");
+  for (int k = 0; k < 5; ++k) period(k);
+  Refusal kind = Refusal::kNone;
+  bool started = false;
+  EXPECT_EQ(sup_.cmd_vel(0.02, 0.0, 0.0, true, kind, &started), "");
+  EXPECT_TRUE(started);
+  EXPECT_EQ(sup_.cmd_vel(0.02, 0.0, 0.0, true, kind, &started), "");  // a renewal
+  EXPECT_FALSE(started);
+  // Silent past the lease: it runs out, the next Twist starts a new one.
+  int k = 5;
+  for (; k < 5 + static_cast<int>(kCmdVelTimeout / T) + 2; ++k) period(k);
+  ASSERT_EQ(sup_.leases_expired(), 1u);
+  for (; k < 200 && sup_.core().gait().phase() != GaitPhase::kStand; ++k) period(k);
+  EXPECT_EQ(sup_.cmd_vel(0.02, 0.0, 0.0, true, kind, &started), "");
+  EXPECT_TRUE(started);
+  // A gait command's WALK takes the lease over: the next Twist starts a cmd_vel lease again.
+  ASSERT_EQ(command(GaitCommandType::kWalk, kDefaultWalkLease, 2), "");
+  EXPECT_EQ(sup_.cmd_vel(0.02, 0.0, 0.0, true, kind, &started), "");
+  EXPECT_TRUE(started);
+  EXPECT_EQ(sup_.cmd_vel(0.0, 0.0, 0.0, true, kind, &started), "");  // a STOP starts nothing
+  EXPECT_FALSE(started);
+}
+
+// One gateway per robot: the shell passes each sample's writer; two at once hold the gait.
+TEST_F(Supervisor, ASecondGatewaysSensorWritersLatchAHardwareFaultNamingBothUntilOneIsLeft) {
+  const SensorWriters::Key a{1, 15, 1}, b{1, 15, 2};
+  ASSERT_EQ(command(GaitCommandType::kStand), "");
+  int k = 0;
+  auto both = [&](int n) {  // n periods of two gateways, their samples interleaved
+    for (const int end = k + n; k < end; ++k) {
+      for (const auto& w : {a, b}) {
+        if (sup_.sensor_writer(SensorStream::kJointStates, w, k * T))
+          sup_.name_writer(SensorStream::kJointStates, w, w == a ? "gateway A" : "gateway B");
+        sup_.sensor_writer(SensorStream::kImu, w, k * T);
+      }
+      period(k);
+      sup_.watch_writers(k * T);
+    }
+  };
+  both(3);
+  ASSERT_TRUE(sup_.writers_fault());
+  EXPECT_TRUE(sup_.changed());
+  EXPECT_EQ(sup_.core().gait().phase(), GaitPhase::kHold);
+  EXPECT_NE(sup_.writers_reason().find("2 joint_states writers: gateway A, gateway B"), std::string::npos)
+      << sup_.writers_reason();
+  EXPECT_NE(sup_.writers_reason().find("imu writers"), std::string::npos) << sup_.writers_reason();
+  EXPECT_EQ(std::string(sup_.fault_reason()), sup_.writers_reason());
+  const std::string refused = command(GaitCommandType::kStand, kDefaultWalkLease, 2);
+  EXPECT_EQ(refused, "hardware fault: " + sup_.writers_reason());
+  Refusal kind = Refusal::kNone;
+  EXPECT_NE(sup_.cmd_vel(0.02, 0.0, 0.0, true, kind), "");
+  EXPECT_EQ(kind, Refusal::kHardwareFault);
+  EXPECT_EQ(command(GaitCommandType::kStop, kDefaultWalkLease, 3), "");  // STOP and RELAX pass
+  // B is stopped: A alone for the window clears the fault; the hold ends on a new command.
+  bool cleared = false;
+  for (const int end = k + static_cast<int>(SensorWriters::kWindow / T) + 3; k < end; ++k) {
+    sup_.sensor_writer(SensorStream::kJointStates, a, k * T);
+    sup_.sensor_writer(SensorStream::kImu, a, k * T);
+    period(k);
+    cleared = sup_.watch_writers(k * T) || cleared;
+  }
+  EXPECT_TRUE(cleared);
+  EXPECT_FALSE(sup_.writers_fault());
+  EXPECT_EQ(command(GaitCommandType::kStand, kDefaultWalkLease, 4), "");
+}
+
+TEST_F(Supervisor, ARestartedGatewayIsNotASecondWriter) {
+  const SensorWriters::Key old_gw{1, 15, 1}, new_gw{1, 15, 2};
+  ASSERT_EQ(command(GaitCommandType::kStand), "");
+  for (int k = 0; k < 100; ++k) {
+    const auto& w = k < 50 ? old_gw : new_gw;
+    sup_.sensor_writer(SensorStream::kJointStates, w, k * T);
+    sup_.sensor_writer(SensorStream::kImu, w, k * T);
+    period(k);
+    EXPECT_FALSE(sup_.watch_writers(k * T)) << k;
+  }
+  EXPECT_EQ(command(GaitCommandType::kStand, kDefaultWalkLease, 2), "");
 }
 
 }  // namespace

@@ -12,6 +12,8 @@
 //   cmd_vel       a WALK at the Twist on a lease of kCmdVelTimeout; a zero Twist stops
 //   gateway       its status at ERROR latches a hardware fault: the gait holds, STAND and WALK are
 //                 refused until the status clears, walking resumes only on a new command
+//   sensor writers two writers of joint_states or imu alive at once (a second gateway on this
+//                 namespace, sensor_writers.hpp) is a hardware fault the same way, until one is left
 //   GaitState     the fault by priority: hardware, then missing sensor data, then the gait's own;
 //                 at most one verdict per period (a command storm costs one publication a period)
 #pragma once
@@ -21,6 +23,7 @@
 
 #include "hexapod/core/control_core.hpp"
 #include "hexapod/supervisor/sensor_watch.hpp"
+#include "hexapod/supervisor/sensor_writers.hpp"
 
 namespace hexapod::supervisor {
 
@@ -49,6 +52,8 @@ struct GaitReport {
   const char* fault = nullptr;   // null: no fault
 };
 
+enum class SensorStream : std::uint8_t { kJointStates, kImu };
+
 struct SupervisorOptions {
   double period = 0.02;           // s, the loop's
   bool lockstep = false;          // sensor ages on the stamps (SensorWatch)
@@ -73,12 +78,24 @@ class ControlSupervisor {
   std::string command(std::uint32_t id, const GaitRequest& req, const std::string& decode_error, Refusal& kind);
   // A cmd_vel Twist (m/s, m/s, rad/s in base_link); finite: its other components are finite.
   // Returns the refusal's text, empty when accepted; not a verdict (counted by the caller).
-  std::string cmd_vel(double vx, double vy, double yaw_rate, bool finite, Refusal& kind);
+  // lease_started: set true when an accepted Twist starts a walk no cmd_vel lease was running for
+  // (the caller logs who sent it), false otherwise.
+  std::string cmd_vel(double vx, double vy, double yaw_rate, bool finite, Refusal& kind, bool* lease_started = nullptr);
 
   // This robot's gateway status: ERROR (error) with its message. True when the fault latch changed.
   bool gateway_status(bool error, const std::string& message);
   // The sensor watchdog at now. True when a sensor fault began or ended.
   bool watch_sensors(double now);
+
+  // The writer (its GUID's bytes) of a joint state or IMU sample taken at now, valid or not. True
+  // when it is new: name_writer() it, the name /diagnostics and the log give.
+  bool sensor_writer(SensorStream stream, const SensorWriters::Key& writer, double now);
+  void name_writer(SensorStream stream, const SensorWriters::Key& writer, std::string description);
+  // Two writers of one stream at once latch a hardware fault (gait holds, STAND and WALK refused)
+  // until one writer is left. True when it began or ended.
+  bool watch_writers(double now);
+  bool writers_fault() const { return writers_fault_; }
+  const std::string& writers_reason() const { return writers_reason_; }  // names the writers
 
   // The GaitState is due: a verdict waits and a period has passed since the last one went out.
   bool verdict_due(double now);
@@ -113,6 +130,10 @@ class ControlSupervisor {
   double lease_end_ = -1.0;  // robot_time at which the walk stops; < 0: no walk lease running
   bool hw_fault_ = false;
   std::string hw_fault_reason_;  // the gait holds a pointer to it: only reassigned with core_.sensor_fault()
+  SensorWriters js_writers_{"joint_states"}, imu_writers_{"imu"};
+  bool writers_fault_ = false;
+  std::string writers_reason_;  // as hw_fault_reason_: only reassigned with core_.sensor_fault()
+  bool cmd_vel_lease_ = false;  // the running walk lease is cmd_vel's
   SensorFault sensor_fault_ = SensorFault::kNone;
   bool fault_changed_ = false;
   GaitPhase last_phase_ = GaitPhase::kRelaxed;
