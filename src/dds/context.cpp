@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -13,6 +14,7 @@
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/rtps/common/Token.h>
 
 #include <spdlog/spdlog.h>
 
@@ -147,16 +149,43 @@ void ParticipantDirectory::on_participant_discovery(eprosima::fastdds::dds::Doma
   using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
   std::lock_guard<std::mutex> lock(mutex_);
   const auto& prefix = info.info.m_guid.guidPrefix;
-  if (info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT)
-    names_[prefix] = info.info.m_participantName.to_string();
-  else if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT)
-    names_.erase(prefix);
+  if (info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT) {
+    Peer& p = peers_[prefix];
+    p.name = info.info.m_participantName.to_string();
+#if HAVE_SECURITY
+    // A secured peer is discovered once authenticated, its identity token with it.
+    const std::string* sn =
+        eprosima::fastrtps::rtps::DataHolderHelper::find_property_value(info.info.identity_token_, "dds.cert.sn");
+    p.subject = sn != nullptr ? *sn : std::string();
+#endif
+  } else if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+    peers_.erase(prefix);
+  }
 }
 
 std::string ParticipantDirectory::name(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  const auto it = names_.find(prefix);
-  return it == names_.end() ? std::string() : it->second;
+  const auto it = peers_.find(prefix);
+  return it == peers_.end() ? std::string() : it->second.name;
+}
+
+std::string ParticipantDirectory::subject(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = peers_.find(prefix);
+  return it == peers_.end() ? std::string() : it->second.subject;
+}
+
+std::string Context::describe_writer(const eprosima::fastrtps::rtps::GUID_t& writer) const {
+  std::ostringstream d;
+  d << writer;
+  const std::string name = directory_.name(writer.guidPrefix), subject = directory_.subject(writer.guidPrefix);
+  if (!name.empty() || !subject.empty()) {
+    d << " (";
+    if (!name.empty()) d << "participant '" << name << "'";
+    if (!subject.empty()) d << (name.empty() ? "" : ", ") << "subject '" << subject << "'";
+    d << ")";
+  }
+  return d.str();
 }
 
 void Context::destroy() noexcept {

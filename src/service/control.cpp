@@ -26,6 +26,7 @@ namespace profiles = dds::profiles;
 namespace topics = dds::topics;
 using supervisor::ControlSupervisor;
 using supervisor::SensorFault;
+using supervisor::SensorStream;
 
 supervisor::SupervisorOptions supervisor_options(const ControlOptions& o) {
   return {std::chrono::duration<double>(o.common.period()).count(), o.lockstep, o.lockstep_timeout};
@@ -72,6 +73,7 @@ struct ControlService::Impl {
   void handle_gait_commands(double now);
   void handle_cmd_vel();
   void handle_joint_state(double now);
+  void note_writer(SensorStream stream, const eprosima::fastdds::dds::SampleInfo& info, double now);
   void watch_gateway();
   void publish_gait_state();
   void publish_diagnostics();
@@ -158,7 +160,8 @@ void ControlService::Impl::handle_gait_commands(double now) {
     ++commands_received;
     if (why.empty()) {
       ++commands_accepted;
-      spdlog::info("control: command {} ({}) accepted", c.data.command_id(), to_string(req.type));
+      spdlog::info("control: command {} ({}) accepted from {}", c.data.command_id(), to_string(req.type),
+                   dds.describe_writer(c.info.sample_identity.writer_guid()));
     } else {
       ++rejected_by_kind[to_string(kind)];
       rejected_log.warn("control: command " + std::to_string(c.data.command_id()) + " rejected: " + why);  // a storm must not flood the log
@@ -171,29 +174,43 @@ void ControlService::Impl::handle_gait_commands(double now) {
 // supervisor walks at it on a short lease (a silent sender stops the robot at the next safe
 // phase); refusals are counted and logged, not answered.
 void ControlService::Impl::handle_cmd_vel() {
-  if (!twist_reader.take_latest(twist)) return;
+  eprosima::fastdds::dds::SampleInfo info;
+  if (!twist_reader.take_latest(twist, &info)) return;
   ++twists_received;
   const auto& l = twist.linear();
   const auto& a = twist.angular();
   Refusal kind = Refusal::kNone;
   const bool finite = std::isfinite(l.z()) && std::isfinite(a.x()) && std::isfinite(a.y());
-  const std::string why = sup.cmd_vel(l.x(), l.y(), a.z(), finite, kind);
+  bool lease_started = false;
+  const std::string why = sup.cmd_vel(l.x(), l.y(), a.z(), finite, kind, &lease_started);
+  if (lease_started)  // renewals are not logged: 10-50 Hz from a teleop
+    spdlog::info("control: cmd_vel walk lease started from {}", dds.describe_writer(info.sample_identity.writer_guid()));
   if (!why.empty()) {
     ++twists_rejected;
     rejected_log.warn("control: cmd_vel rejected: " + why);
   }
 }
 
+// One gateway per robot (supervisor/sensor_writers.hpp): every sample's writer goes to the
+// policy, named (GUID, participant, certificate subject) the first time it is seen.
+void ControlService::Impl::note_writer(SensorStream stream, const eprosima::fastdds::dds::SampleInfo& info, double now) {
+  supervisor::SensorWriters::Key key{};
+  for (std::size_t b = 0; b < key.size(); ++b) key[b] = info.publication_handle.value[b];
+  if (sup.sensor_writer(stream, key, now)) sup.name_writer(stream, key, dds.describe_writer(info.sample_identity.writer_guid()));
+}
+
 void ControlService::Impl::handle_joint_state(double now) {
   eprosima::fastdds::dds::SampleInfo info;
-  if (imu_reader.take_latest(imu)) {
+  auto imu_writer = [&](const eprosima::fastdds::dds::SampleInfo& i) { note_writer(SensorStream::kImu, i, now); };
+  auto js_writer = [&](const eprosima::fastdds::dds::SampleInfo& i) { note_writer(SensorStream::kJointStates, i, now); };
+  if (imu_reader.take_latest(imu, nullptr, nullptr, imu_writer)) {
     imu_sample_ns = dds::to_nanoseconds(imu.header().stamp()).count();
     if (decode_imu(imu, gamma, beta).empty()) {
       sup.imu(now, 1e-9 * static_cast<double>(imu_sample_ns), gamma, beta);
     }
     imu_missed_in_run = imu_reader.status().deadline_missed;
   }
-  if (js_reader.take_latest(js, &info)) {
+  if (js_reader.take_latest(js, &info, nullptr, js_writer)) {
     js_pending = true;
     js_seq = dds::sequence_number(info);
   }
@@ -254,6 +271,10 @@ void ControlService::Impl::publish_diagnostics() {
   st.name = "control";
   st.hardware_id = "control";
   st.message = std::string("gait: ") + to_string(sup.core().gait().phase());
+  if (sup.writers_fault()) {  // ERROR: this robot's control is fed by two gateways
+    st.level = hw::DiagLevel::kError;
+    st.message = sup.writers_reason() + ", holding the stance; " + st.message;
+  }
   st.values.emplace_back("ticks", std::to_string(sup.ticks()));
   st.values.emplace_back("invalid_joint_states", std::to_string(invalid_states));
   st.values.emplace_back("cmd_vel_rejected", std::to_string(twists_rejected));
@@ -304,6 +325,10 @@ int ControlService::Impl::run() {
     handle_gait_commands(now);
     handle_cmd_vel();
     if (sup.watch_sensors(now)) publish_gait_state();
+    if (sup.watch_writers(now)) {  // said at once, not within a second
+      publish_gait_state();
+      publish_diagnostics();
+    }
     if (now - last_gait_state >= 1.0) {
       publish_gait_state();
       publish_diagnostics();

@@ -70,6 +70,7 @@ struct GatewayService::Impl {
   int run();
   dds::ReaderCallbacks writer_callbacks();
   bool track_writers(double now_wall);
+  void note_commander(const eprosima::fastdds::dds::SampleInfo& info);
   void take_commands(double now_wall);
   bool follow_gait();
   void publish_state(const hw::RobotState& s);
@@ -82,6 +83,7 @@ struct GatewayService::Impl {
   const RobotModel& model;
   std::unique_ptr<hw::HardwareInterface> hw;
   CommandWriters writers;  // before dds: the reader's listener feeds it
+  eprosima::fastrtps::rtps::GUID_t commander;  // the writer of the last command followed; unknown: none yet
   dds::Context dds;
   dds::Writer<sensor_msgs::msg::JointState> js_writer;
   dds::Writer<sensor_msgs::msg::Imu> imu_writer;
@@ -150,6 +152,17 @@ dds::ReaderCallbacks GatewayService::Impl::writer_callbacks() {
   return cb;
 }
 
+// Who commanded: every change of the writer whose commands are followed is logged with its GUID,
+// participant and certificate subject. Not while two writers conflict (the hold's error names
+// them both); after it, once if the writer followed is another than before.
+void GatewayService::Impl::note_commander(const eprosima::fastdds::dds::SampleInfo& info) {
+  const eprosima::fastrtps::rtps::GUID_t& writer = info.sample_identity.writer_guid();
+  if (writers.conflicted() || writer == commander) return;
+  spdlog::info("gateway: joint commands {}from {}", commander == eprosima::fastrtps::rtps::GUID_t::unknown() ? "" : "now ",
+               dds.describe_writer(writer));
+  commander = writer;
+}
+
 // True when the hold for a second commanding writer began or ended.
 bool GatewayService::Impl::track_writers(double now_wall) {
   if (!writers.update(now_wall)) return false;
@@ -178,6 +191,7 @@ void GatewayService::Impl::take_commands(double now_wall) {
     return;
   }
   ++commands;
+  note_commander(info);
   // Of the commands since the last one used: `taken - 1` arrived but a newer one came in the same
   // cycle (superseded); the rest of the seq gap never arrived (lost). A control restart resets seq.
   commands_superseded += taken - 1;

@@ -57,17 +57,24 @@ struct ContextOptions {
   EventLog* event_log = nullptr;                                // deadline misses with their time
 };
 
-// The names of the participants discovered on the domain, by GUID prefix (participant listener).
+// The participants discovered on the domain, by GUID prefix (participant listener): their names
+// and, when secured, the subject of their identity certificate. Fast DDS 2.9 gives the subject
+// only as the "dds.cert.sn" property of the peer's IdentityToken (PKI-DH) in its discovery data.
 class ParticipantDirectory final : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
   // "" when unknown.
   std::string name(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) const;
+  // "" when unknown or unsecured.
+  std::string subject(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) const;
 
  private:
+  struct Peer {
+    std::string name, subject;
+  };
   mutable std::mutex mutex_;
-  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> names_;
+  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, Peer> peers_;
 };
 
 class Context {
@@ -107,6 +114,10 @@ class Context {
   std::vector<WriterRejections> rejections() const;
   // Name of a discovered participant (or this one), "" when unknown.
   std::string participant_name(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) const { return directory_.name(prefix); }
+  // Who sent a sample, for the logs that say who commanded: "<writer GUID> (participant '<name>',
+  // subject '<certificate subject>')", each part only when known. The GUID's first 12 bytes are
+  // its participant's.
+  std::string describe_writer(const eprosima::fastrtps::rtps::GUID_t& writer) const;
 
  private:
   template <class T>
