@@ -58,8 +58,9 @@ class SecureRobot : public ::testing::Test {
     auto g = common_args("hexapod_gateway", good_);
     g.insert(g.end(), {"--backend", backend, "--safe-timeout", "0.5"});
     gateway_ = std::make_unique<Child>(g, temp_path("gateway.err"), temp_path("gateway.out"));
-    control_ = std::make_unique<Child>(common_args("hexapod_control", good_), temp_path("control.err"),
-                                       temp_path("control.out"));
+    auto c = common_args("hexapod_control", good_);
+    c[4] = control_level_;  // "--log-level" <level>
+    control_ = std::make_unique<Child>(c, temp_path("control.err"), temp_path("control.out"));
     watcher_ = std::make_unique<Context>(loopback_options(good_, "monitor"));
     watch_states_ = std::make_unique<Reader<JointState>>(
         watcher_->create_reader<JointState>(topics::kJointStates, profiles::kSensorStream.reader));
@@ -107,6 +108,7 @@ class SecureRobot : public ::testing::Test {
   }
 
   std::string good_;
+  std::string control_level_ = "warn";
   std::unique_ptr<Child> gateway_, control_;
   std::unique_ptr<Context> watcher_;
   std::unique_ptr<Reader<JointState>> watch_states_;
@@ -121,6 +123,27 @@ TEST_F(SecureRobot, StandsAndWalksWithEveryParticipantSecured) {
   ASSERT_EQ(walk.rc, 0) << walk.output;
   const auto phases = watch_phases(seconds(3));
   EXPECT_TRUE(walked(phases)) << "phases seen: " << ::testing::PrintToString(phases);
+}
+
+// Who commanded: the control's log names the sender's GUID and the subject of its identity
+// certificate (the peer's IdentityToken, docs/security.md).
+TEST_F(SecureRobot, TheControlLogsTheCertificateSubjectOfWhoCommanded) {
+  control_level_ = "info";
+  start_robot();
+  const auto stand = cmd("stand", good_);
+  ASSERT_EQ(stand.rc, 0) << stand.output;
+  std::string log;
+  const auto end = Clock::now() + seconds(5);
+  while (Clock::now() < end) {
+    log = control_->stderr_text() + control_->stdout_text();
+    if (log.find("(stand) accepted from ") != std::string::npos) break;
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  const auto line_at = log.find("(stand) accepted from ");
+  ASSERT_NE(line_at, std::string::npos) << log;
+  const std::string line = log.substr(line_at, log.find('\n', line_at) - line_at);
+  EXPECT_THAT(line, HasSubstr("subject '"));
+  EXPECT_THAT(line, HasSubstr("CN=operator"));
 }
 
 TEST_F(SecureRobot, WalksInTheSimulationAndPublishesSimTruth) {
