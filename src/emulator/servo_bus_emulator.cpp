@@ -41,6 +41,14 @@ void factory_table(std::array<std::uint8_t, reg::kTableSize>& t, std::uint8_t id
   t[reg::kCcwComplianceSlope] = loop.ccw_compliance_slope;
   t[reg::kPunch] = lo_byte(loop.punch);
   t[reg::kPunch + 1] = hi_byte(loop.punch);
+  t[reg::kTorqueEnable] = o.torque_on ? 1 : 0;
+}
+
+// The registers that keep their value whatever is written (EmulatorOptions::stuck).
+void apply_stuck(std::array<std::uint8_t, reg::kTableSize>& t, std::uint8_t id, const EmulatorOptions& o) {
+  for (const auto& [where, value] : o.stuck)
+    if (where.first == id && where.second >= 0 && where.second < static_cast<int>(reg::kTableSize))
+      t[static_cast<std::size_t>(where.second)] = value;
 }
 
 // Status return level (register 16): 0 answers PING only, 1 also READ_DATA, 2 everything.
@@ -61,6 +69,7 @@ ServoBusEmulator::ServoBusEmulator(const EmulatorOptions& options)
     VirtualServo s;
     s.id = static_cast<std::uint8_t>(id);
     factory_table(s.table, s.id, options);
+    apply_stuck(s.table, s.id, options);
     s.position = options.initial_position;
     s.silent = std::find(options.silent.begin(), options.silent.end(), id) != options.silent.end();
     const auto e = options.errors.find(id);
@@ -155,6 +164,7 @@ std::uint8_t ServoBusEmulator::write_table(VirtualServo& s, std::uint8_t address
     return static_cast<std::uint8_t>(ErrorBit::kRange);
   s.table = next;
   if (s.table[reg::kTorqueEnable] > 1) s.table[reg::kTorqueEnable] = 1;
+  apply_stuck(s.table, s.id, options_);  // acknowledged all the same
   return 0;
 }
 

@@ -83,6 +83,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 10.0))->capture_default_str();
   app.add_option("--initial", initial, "initial present position, units")->check(CLI::Range(0, 1023))->capture_default_str();
   app.add_option("--seed", opt.seed, "random seed for corruption");
+  std::vector<std::string> stuck_specs;
+  app.add_option("--stuck", stuck_specs,
+                 "ID:ADDR:VALUE a register that keeps VALUE whatever is written, the write acknowledged (repeatable), "
+                 "e.g. 5:18:0 (alarm shutdown)");
+  app.add_flag("--torque-on", opt.torque_on, "servos start with torque on (the bus a crashed gateway left)");
   app.add_option("--log", log_path, "append one line per SYNC_WRITE / WRITE_DATA");
   app.add_option("--link", link, "also make this symlink to the pty");
   app.add_option("--duration", duration, "exit after this many seconds (0: run until signalled)");
@@ -110,6 +115,16 @@ int main(int argc, char** argv) {
       return 2;
     }
     opt.errors[static_cast<int>(id)] = static_cast<std::uint8_t>(bits);
+  }
+  for (const auto& spec : stuck_specs) {
+    unsigned id = 0, address = 0;
+    int value = -1;
+    if (std::sscanf(spec.c_str(), "%u:%u:%i", &id, &address, &value) != 3 || address >= dynamixel::reg::kTableSize ||
+        value < 0 || value > 0xFF) {
+      std::cerr << "hexapod_servo_emulator: --stuck '" << spec << "' is not ID:ADDR:VALUE (ADDR 0..49, VALUE 0..255)\n";
+      return 2;
+    }
+    opt.stuck[{static_cast<int>(id), static_cast<int>(address)}] = static_cast<std::uint8_t>(value);
   }
   if (error_until > 0.0 && error_until <= error_after) {
     std::cerr << "hexapod_servo_emulator: --error-until must come after --error-after\n";

@@ -14,6 +14,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hexapod/protocol/packet_parser.hpp"
@@ -46,6 +47,10 @@ struct EmulatorOptions {
   std::uint8_t temperature = 36;        // deg C
   std::uint8_t voltage = 120;           // 0.1 V
   std::uint32_t seed = 1;
+  // (ID, address) -> the value that register keeps whatever is written: a servo that acknowledges
+  // a write it did not take (a locked EEPROM, a faulty servo).
+  std::map<std::pair<int, int>, std::uint8_t> stuck;
+  bool torque_on = false;               // Torque Enable 1 from the start: the bus a crashed gateway left
 };
 
 class ServoBusEmulator {
