@@ -36,12 +36,14 @@ servos:   # datasheet figures at 12 V
 # = 9.4 deg), Punch 32 (48-49, of 1023 x stall torque), Torque Limit 1023 (34-35). backlash_deg is
 # not a register and the RX manuals give none: chosen as the MX-64 e-manual's 20 arcmin (same case,
 # 200:1 gears). hexapod_gateway's --compliance-margin, --compliance-slope, --punch, --torque-limit
-# and --backlash-deg override these for both types.
+# and --backlash-deg override these for both types. alarm_led and alarm_shutdown (17, 18, EEPROM)
+# are the factory 36 = overheating | overload, which the gateway's fault policy relies on
+# (docs/hardware.md); it writes them only where they differ, and reads every value back.
 servo_control:
   RX-28: {cw_compliance_margin: 1, ccw_compliance_margin: 1, cw_compliance_slope: 32, ccw_compliance_slope: 32,
-          punch: 32, torque_limit: 1023, backlash_deg: 0.33}
+          punch: 32, torque_limit: 1023, backlash_deg: 0.33, alarm_led: 36, alarm_shutdown: 36}
   RX-64: {cw_compliance_margin: 1, ccw_compliance_margin: 1, cw_compliance_slope: 32, ccw_compliance_slope: 32,
-          punch: 32, torque_limit: 1023, backlash_deg: 0.33}
+          punch: 32, torque_limit: 1023, backlash_deg: 0.33, alarm_led: 36, alarm_shutdown: 36}
 
 # Legs on the hexagon's vertices (circumradius = side = 5 cm). mount_angle_deg is theta_1,
 # measured from X0 (right) towards Y0 (forward). servo_ids are coxa, femur, tibia; direction

@@ -29,7 +29,8 @@ void read_register(const YAML::Node& n, const char* key, long max, T& out, const
 void read_settings(const YAML::Node& n, ServoSettings& s, const std::string& source, const std::string& path) {
   if (!n.IsMap()) fail(source, path, "expected a mapping");
   static const std::set<std::string> known{"cw_compliance_margin", "ccw_compliance_margin", "cw_compliance_slope",
-                                           "ccw_compliance_slope", "punch", "torque_limit", "backlash_deg"};
+                                           "ccw_compliance_slope", "punch", "torque_limit", "backlash_deg",
+                                           "alarm_led", "alarm_shutdown"};
   for (const auto& kv : n) {
     const std::string key = kv.first.as<std::string>();
     if (known.count(key) == 0) fail(source, path + "." + key, "unknown key");
@@ -41,6 +42,8 @@ void read_settings(const YAML::Node& n, ServoSettings& s, const std::string& sou
   read_register(n, "ccw_compliance_slope", 254, t.ccw_compliance_slope, source, path);
   read_register(n, "punch", kMaxRegister, t.punch, source, path);
   read_register(n, "torque_limit", kMaxRegister, t.torque_limit, source, path);
+  read_register(n, "alarm_led", 127, s.alarm_led, source, path);  // the 7 error bits
+  read_register(n, "alarm_shutdown", 127, s.alarm_shutdown, source, path);
   if (const YAML::Node b = n["backlash_deg"]) {
     double x = 0.0;
     if (!b.IsScalar() || !YAML::convert<double>::decode(b, x) || !std::isfinite(x) || x < 0.0 || x > 10.0)
