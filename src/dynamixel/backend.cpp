@@ -54,12 +54,25 @@ void DynamixelBackend::close_ports() {
   bus_.reset();
   imu_port_.reset();
   started_ = false;
-  torque_on_ = false;
+  set_torque(false);  // nothing is known of a closed bus
+}
+
+bool DynamixelBackend::torque_on() const {
+  return std::any_of(servos_.begin(), servos_.end(), [](const Servo& s) { return s.present && s.torque; });
+}
+
+bool DynamixelBackend::all_torque_on() const {
+  return std::all_of(servos_.begin(), servos_.end(), [](const Servo& s) { return !s.present || s.torque; });
+}
+
+void DynamixelBackend::set_torque(bool on) {
+  for (auto& s : servos_) s.torque = on;
 }
 
 HwResult DynamixelBackend::start() {
   if (started_) return HwResult::kOk;
   missing_.clear();
+  torque_found_ = false;
   std::string err;
   bus_ = serial::SerialPort::open(options_.servo_port, {options_.servo_baud, options_.low_latency}, err);
   if (!bus_) {
@@ -115,7 +128,6 @@ HwResult DynamixelBackend::start() {
   }
   if (const HwResult r = write_control_table(); r != HwResult::kOk) return r;
   started_ = true;
-  torque_on_ = false;
   cycle_open_ = false;
   last_read_start_ = -1.0;
   return HwResult::kOk;
@@ -175,11 +187,12 @@ HwResult DynamixelBackend::write(const hw::JointTargets& targets) {
   }
   const double t0 = steady_seconds();
   if (!targets.torque_enable) {
-    if (torque_on_ && sync_write_byte(reg::kTorqueEnable, 0) == Tx::kClosed) {
+    // Explicit whenever any servo may hold torque, also torque found on at start.
+    if (torque_on() && sync_write_byte(reg::kTorqueEnable, 0) == Tx::kClosed) {
       close_ports();
       return HwResult::kClosed;
     }
-    torque_on_ = false;
+    set_torque(false);
     cycle_bus_time_ += steady_seconds() - t0;
     return HwResult::kOk;
   }
@@ -213,7 +226,7 @@ HwResult DynamixelBackend::write(const hw::JointTargets& targets) {
     last_error_ = "goal SYNC_WRITE timed out: " + last_error_;
     return HwResult::kTimeout;
   }
-  if (!torque_on_) {  // goal first, then torque: enabling never jumps to a stale goal
+  if (!all_torque_on()) {  // goal first, then torque: enabling never jumps to a stale goal
     const Tx on = sync_write_byte(reg::kTorqueEnable, 1);
     if (on == Tx::kClosed) {
       close_ports();
@@ -221,7 +234,7 @@ HwResult DynamixelBackend::write(const hw::JointTargets& targets) {
     }
     write_failed_ = on != Tx::kOk;
     if (write_failed_) return HwResult::kTimeout;
-    torque_on_ = true;
+    set_torque(true);
   }
   cycle_bus_time_ += steady_seconds() - t0;
   return HwResult::kOk;
@@ -230,7 +243,7 @@ HwResult DynamixelBackend::write(const hw::JointTargets& targets) {
 void DynamixelBackend::stop() {
   if (!started_) return;
   close_cycle();
-  if (torque_on_ && safe_pose_) {
+  if (torque_on() && safe_pose_) {
     const std::uint16_t speed = servo::dq_to_moving_speed(options_.stop_speed);
     std::array<std::uint16_t, kJoints> speeds{};
     speeds.fill(speed);

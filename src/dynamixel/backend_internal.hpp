@@ -57,6 +57,7 @@ struct DynamixelBackend::Servo {
   std::uint64_t limit_clamps = 0;   // goals clamped to the joint limits
   std::uint64_t range_clamps = 0;   // goals clamped to 0..1023
   std::uint16_t goal = kCentrePosition;
+  bool torque = false;           // Torque Enable as read at start or last written
 };
 
 }  // namespace hexapod::dynamixel

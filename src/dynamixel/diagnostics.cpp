@@ -48,7 +48,8 @@ void DynamixelBackend::diagnostics(std::vector<DiagStatus>& out) const {
                 {"timeouts", num(s.timeouts)},
                 {"bus_errors", num(s.bus_errors)},
                 {"limit_clamps", num(s.limit_clamps)},
-                {"range_clamps", num(s.range_clamps)}};
+                {"range_clamps", num(s.range_clamps)},
+                {"torque", s.torque ? "on" : "off"}};
     out.push_back(std::move(d));
   }
   DiagStatus bus;
@@ -80,7 +81,8 @@ void DynamixelBackend::diagnostics(std::vector<DiagStatus>& out) const {
                 {"wrong_id", num(ps.wrong_id)},
                 {"garbage_bytes", num(ps.garbage_bytes)},
                 {"rejected_writes", num(metrics_.rejected_writes)},
-                {"torque", torque_on_ ? "on" : "off"}};
+                {"torque", torque_on() ? "on" : "off"},
+                {"torque_found_at_start", torque_found_ ? "on" : "off"}};
   out.push_back(std::move(bus));
   DiagStatus imu;
   imu.name = "imu";

@@ -1,6 +1,7 @@
 // DynamixelBackend against the two emulators running as real processes on pseudo-terminals.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -401,6 +402,68 @@ TEST_F(EmulatedRobot, AControlTableValueTheServoRefusesFailsStart) {
       << backend->last_error();
   EXPECT_NE(backend->last_error().find("femur"), std::string::npos) << "names the RX-64 joint: " << backend->last_error();
 }
+// Issue 26 item 2: a register that does not read back what start() wrote (the emulator's servo 5
+// acknowledges the write but keeps Alarm Shutdown at 0) refuses the start, naming servo and register.
+TEST_F(EmulatedRobot, AnAlarmShutdownTheServoDoesNotKeepRefusesTheStartNamingServoAndRegister) {
+  const auto port = start_servos({"--stuck", "5:18:0"});
+  auto backend = dx::make_dynamixel_backend(model_, options(port));
+  EXPECT_EQ(backend->start(), HwResult::kFault);
+  const std::string& why = backend->last_error();
+  const std::string joint = model_.joint(static_cast<std::size_t>(joint_of_id(5))).name;
+  EXPECT_NE(why.find(joint + " (id 5): alarm shutdown (18) reads 0 after writing 36"), std::string::npos) << why;
+  // The write was made (the emulator logs the writes it acknowledged), only where it differed.
+  const auto writes = hexapod::test::read_write_log(log_path());
+  ASSERT_EQ(writes.count(5), 1u);
+  EXPECT_EQ(std::count(writes.at(5).begin(), writes.at(5).end(), "18 36"), 1) << "alarm shutdown not written";
+  for (const auto& [id, lines] : writes)
+    EXPECT_EQ(std::count(lines.begin(), lines.end(), "18 36"), id == 5 ? 1 : 0) << "EEPROM written where equal, id " << id;
+  EXPECT_TRUE(read_sync_log(log_path()).empty()) << "no goal and no torque after a refused start";
+  hexapod::hw::JointTargets t;
+  EXPECT_EQ(backend->write(t), HwResult::kClosed);
+}
+
+// Issue 26 item 2: the servos still hold torque (a gateway killed while standing): start() reads
+// Torque Enable and present position; a hold keeps torque on at the present position without a
+// torque write, and a relax turns torque off on every servo explicitly.
+TEST_F(EmulatedRobot, TorqueFoundOnIsAdoptedAndARelaxTurnsItOffExplicitly) {
+  const auto port = start_servos({"--torque-on", "--initial", "600"});
+  auto backend = dx::make_dynamixel_backend(model_, options(port));
+  ASSERT_EQ(backend->start(), HwResult::kOk) << backend->last_error();
+  EXPECT_TRUE(backend->torque_found_on());
+  EXPECT_TRUE(backend->torque_on());
+  hexapod::hw::RobotState st;
+  ASSERT_EQ(backend->read(0.0, st), HwResult::kOk);
+  hexapod::hw::JointTargets t;
+  t.position = st.position;  // hold where the joints are
+  ASSERT_EQ(backend->write(t), HwResult::kOk);
+  t.torque_enable = false;
+  ASSERT_EQ(backend->write(t), HwResult::kOk);
+  EXPECT_FALSE(backend->torque_on());
+  const auto log = wait_for_sync_log(log_path(), 2);
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_EQ(log[0].address, 30);
+  for (const auto& [id, v] : log[0].values) {  // where they are, or the joint limit nearest to it
+    const auto& j = model_.joint(static_cast<std::size_t>(joint_of_id(id)));
+    const double q = std::clamp(hexapod::servo::units_to_q(j, 600), j.lower, j.upper);
+    EXPECT_EQ(v, hexapod::servo::q_to_units(j, q).units) << j.name;
+  }
+  EXPECT_EQ(log[1].address, 24);
+  ASSERT_EQ(log[1].values.size(), kJoints);
+  for (const auto& [id, v] : log[1].values) EXPECT_EQ(v, 0) << "id " << id;
+}
+
+TEST_F(EmulatedRobot, TorqueOffAtStartIsReadAsOff) {
+  const auto port = start_servos();
+  auto backend = dx::make_dynamixel_backend(model_, options(port));
+  ASSERT_EQ(backend->start(), HwResult::kOk) << backend->last_error();
+  EXPECT_FALSE(backend->torque_found_on());
+  hexapod::hw::JointTargets t;
+  t.torque_enable = false;
+  ASSERT_EQ(backend->write(t), HwResult::kOk);
+  hold_for(std::chrono::milliseconds(100));  // fixed: NOTHING may reach the bus meanwhile
+  EXPECT_TRUE(read_sync_log(log_path()).empty()) << "a torque write for servos already relaxed";
+}
+
 namespace {
 
 // Issue 13: a SYNC_WRITE that cannot leave (the device stopped reading: the pty fills up) is a

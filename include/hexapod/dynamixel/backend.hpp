@@ -10,6 +10,8 @@
 // caller stops the gait and holds (write() keeps working). The servo's own alarm shutdown
 // register (18) may relax that servo regardless. stop() moves to the safe pose at a reduced
 // moving speed, then turns torque off.
+// Start-up reads each servo's Torque Enable, present position and alarm registers, writes the
+// control-table values the backend relies on and reads them back (control_table.cpp).
 #pragma once
 
 #include <array>
@@ -86,7 +88,10 @@ class DynamixelBackend final : public hw::HardwareInterface {
   const std::vector<std::string>& missing() const { return missing_; }
   // Why the last call failed, in words.
   const std::string& last_error() const { return last_error_; }
-  bool torque_on() const { return torque_on_; }
+  // Whether any servo has torque on, as read at start or last written.
+  bool torque_on() const;
+  // start() read Torque Enable on at least one servo (a gateway that ended without relaxing them).
+  bool torque_found_on() const override { return torque_found_; }
   const std::optional<std::array<double, kJoints>>& safe_pose() const { return safe_pose_; }
 
  private:
@@ -102,9 +107,12 @@ class DynamixelBackend final : public hw::HardwareInterface {
   Tx sync_write_words(std::uint8_t address, const std::array<std::uint16_t, kJoints>& values);
   Tx sync_write_byte(std::uint8_t address, std::uint8_t value);
   void note_error_bits(Servo& s, std::uint8_t error);
+  bool all_torque_on() const;
+  void set_torque(bool on);
   void close_cycle();
   void close_ports();
-  hw::HwResult write_control_table();  // control_table.cpp; closes the ports on failure
+  // control_table.cpp: reads torque, position, alarms; writes and reads back; closes the ports on failure.
+  hw::HwResult write_control_table();
 
   RobotModel model_;
   DynamixelOptions options_;
@@ -118,7 +126,7 @@ class DynamixelBackend final : public hw::HardwareInterface {
   std::vector<std::string> missing_;
   std::string last_error_;
   bool started_ = false;
-  bool torque_on_ = false;
+  bool torque_found_ = false;
   bool imu_closed_ = false;
   bool write_failed_ = false;  // the last goal (or torque) SYNC_WRITE timed out
   std::size_t round_robin_ = 0;

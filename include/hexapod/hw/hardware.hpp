@@ -71,6 +71,10 @@ class HardwareInterface {
   // contract of every backend: a goal that is not finite is refused with kFault and nothing of
   // that write is applied; a goal outside the servo's range is clamped and counted.
   virtual HwResult write(const JointTargets& targets) = 0;
+  // After start(): whether the actuators already held torque (servos keep it through a crash of the
+  // process that enabled it). The caller then adopts it and holds where the joints are, rather than
+  // believing the robot relaxed. Hardware that cannot outlive its process (loopback, sim) says no.
+  virtual bool torque_found_on() const { return false; }
   // Move to the safe state (hold or relax, per backend) and release the hardware.
   virtual void stop() = 0;
   // Status for /diagnostics; called at a low rate, may allocate.
