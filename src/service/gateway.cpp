@@ -368,6 +368,9 @@ int GatewayService::Impl::run() {
   }
   hw::RobotState state;
   last_read = core.start(state);
+  if (core.torque_adopted())
+    spdlog::warn("gateway: the servos already hold torque (a gateway before this one ended without relaxing them): "
+                 "holding where the joints are; RELAX turns torque off");
   for (std::size_t k = 0; k < kJoints && o.at_start == "hold" && core.unknown_joints() > 0; ++k)
     if (!std::isfinite(state.position[k]))
       spdlog::warn("gateway: position of {} unknown at start: torque stays off until the first joint command",

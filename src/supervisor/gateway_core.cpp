@@ -46,6 +46,14 @@ hw::HwResult GatewayCore::start(hw::RobotState& state) {
   unknown_joints_ = static_cast<std::size_t>(
       std::count_if(state.position.begin(), state.position.end(), [](double q) { return !std::isfinite(q); }));
   if (unknown_joints_ > 0) p_.hold_at_start = false;  // no known place to hold
+  // Torque found on (a gateway restarted under a standing robot): adopt it. Hold where the joints
+  // are, torque on, as a restarted control is held: until a gait stands or a RELAX is commanded,
+  // which then turns torque off explicitly.
+  torque_adopted_ = hw_.torque_found_on() && unknown_joints_ == 0;
+  if (torque_adopted_) {
+    p_.hold_at_start = true;
+    if (p_.follow_gait) gait_active_ = new_control_hold_ = true;
+  }
   return r;
 }
 
@@ -57,14 +65,14 @@ void GatewayCore::command(const JointVector& goal, double now) {
 void GatewayCore::gait(bool active, bool new_writer, bool relax_commanded) {
   if (active) {
     gait_active_ = true;
-    new_control_hold_ = false;
+    new_control_hold_ = torque_adopted_ = false;
     return;
   }
   // A restarted control: its RELAX is where it starts, not a request. Hold where the joints are
   // until it stands, or until a command it accepted leaves it relaxed (RELAX, STOP).
   if (new_writer && gait_active_ && targets_.torque_enable) new_control_hold_ = true;
   if (new_control_hold_ && !relax_commanded) return;
-  new_control_hold_ = false;
+  new_control_hold_ = torque_adopted_ = false;
   gait_active_ = false;
 }
 
@@ -163,7 +171,9 @@ GatewayHealth gateway_health(const GatewayCore& core, const std::string& fault_t
   if (!insecure_warning.empty()) g.message += "; " + insecure_warning;
   if (core.new_control_hold()) {
     g.level = std::max(g.level, hw::DiagLevel::kWarn);
-    g.message = std::string(to_string(HoldReason::kNewControl)) + "; " + g.message;
+    const char* why = core.torque_adopted() ? "torque found on at start: holding where the joints are until the gait stands or RELAX is commanded"
+                                            : to_string(HoldReason::kNewControl);
+    g.message = std::string(why) + "; " + g.message;
   }
   if (core.faulted()) {  // ERROR means the gait must stop: the control service holds on it
     g.level = hw::DiagLevel::kError;

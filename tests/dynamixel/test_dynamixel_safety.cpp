@@ -215,5 +215,82 @@ TEST_F(DynamixelSafety, AVanishedImuPortStillTurnsTheServosTorqueOff) {
   EXPECT_GT(off, on) << "the servos were left with torque on\n" << gateway_output();
 }
 
+// Issue 26 item 2: gateway and control killed (-9) while the robot stands. The servos keep torque
+// and their goals; the restarted gateway reads Torque Enable, holds where the joints are, and the
+// restarted control's RELAX turns torque off on all 18 (it used to write nothing: the gateway
+// believed torque off, and the robot stayed stiff while the operator thought it relaxed).
+TEST_F(DynamixelSafety, AfterAKillOfGatewayAndControlTheRestartedPairRelaxesAllEighteen) {
+  auto js = ctx_->create_reader<sensor_msgs::msg::JointState>(topics::kJointStates, profiles::kSensorStream.reader);
+  ASSERT_NO_FATAL_FAILURE(start_robot());
+  ASSERT_EQ(stand_when_ready(), 0);
+  std::vector<SyncLine> log;
+  ASSERT_TRUE(wait_until(  // standing: torque on and goals after it
+      [&] {
+        log = read_sync_log(servo_log());
+        const int on = first_line(log, kTorqueEnable, 1);
+        return on >= 0 && static_cast<int>(log.size()) > on + 10;
+      },
+      std::chrono::seconds(10)))
+      << "not standing within 10 s of stand\n" << gateway_output();
+  gateway_->signal(SIGKILL);
+  control_->signal(SIGKILL);
+  ASSERT_TRUE(gateway_->wait(std::chrono::seconds(5)).has_value());
+  ASSERT_TRUE(control_->wait(std::chrono::seconds(5)).has_value());
+  gateway_.reset();  // before the restart: a Child removes its output files as it goes
+  control_.reset();
+  log = read_sync_log(servo_log());
+  const std::size_t before = log.size();
+  std::vector<std::pair<int, int>> held;  // the last goals of the killed gateway
+  for (const auto& l : log)
+    if (l.address == kGoalPosition) held = l.values;
+  ASSERT_EQ(held.size(), kJoints);
+  ASSERT_NE(log.back().address, kTorqueEnable) << "the killed gateway relaxed the servos";
+  sensor_msgs::msg::JointState s;
+  while (js.take_latest(s)) {
+  }
+
+  start_gateway();
+  start_control();
+  ASSERT_TRUE(wait_for_joint_state(js, s)) << gateway_output();
+  // The restarted gateway holds where the joints are: goals within 3 units of the killed one's,
+  // and no torque off before RELAX.
+  std::vector<SyncLine> after;
+  EXPECT_TRUE(wait_until(
+      [&] {
+        after = read_sync_log(servo_log());
+        return after.size() >= before + 5;
+      },
+      std::chrono::seconds(5)))
+      << "the restarted gateway writes no goals: it believes torque off\n" << gateway_output();
+  for (std::size_t n = before; n < after.size(); ++n) {
+    ASSERT_EQ(after[n].address, kGoalPosition) << "line " << n << ": only goals before RELAX";
+    ASSERT_EQ(after[n].values.size(), kJoints);
+    for (std::size_t k = 0; k < kJoints; ++k) {
+      EXPECT_EQ(after[n].values[k].first, held[k].first);
+      EXPECT_NEAR(after[n].values[k].second, held[k].second, 3) << "id " << held[k].first << " moved from where it stood";
+    }
+  }
+  EXPECT_NE(gateway_output().find("already hold torque"), std::string::npos) << gateway_output();
+
+  std::string why;
+  ASSERT_EQ(cmd({"relax"}, &why), 0) << why;
+  std::vector<SyncLine> relaxed;
+  const bool off = wait_until(
+      [&] {
+        relaxed = read_sync_log(servo_log());
+        for (std::size_t n = before; n < relaxed.size(); ++n)
+          if (relaxed[n].address == kTorqueEnable) return true;
+        return false;
+      },
+      std::chrono::seconds(5));
+  ASSERT_TRUE(off) << "RELAX after the restart left torque on: no Torque Enable write reached the servos\n"
+                   << gateway_output();
+  std::vector<std::pair<int, int>> torque;
+  for (std::size_t n = before; n < relaxed.size() && torque.empty(); ++n)
+    if (relaxed[n].address == kTorqueEnable) torque = relaxed[n].values;
+  ASSERT_EQ(torque.size(), kJoints) << "torque off on some servos only";
+  for (const auto& [id, v] : torque) EXPECT_EQ(v, 0) << "id " << id;
+}
+
 }  // namespace
 }  // namespace hexapod::test

@@ -31,11 +31,13 @@ class FaultyHardware : public hw::HardwareInterface {
     if (r == hw::HwResult::kOk) return inner_->write(targets);
     return r;
   }
+  bool torque_found_on() const override { return torque_found; }
   void stop() override { inner_->stop(); }
   void diagnostics(std::vector<hw::DiagStatus>& out) const override { inner_->diagnostics(out); }
   const char* name() const override { return "faulty"; }
 
   std::vector<hw::JointTargets> writes;  // every write() call's targets, in order
+  bool torque_found = false;             // what torque_found_on() reports: servos left holding torque
 
  private:
   struct Fault {

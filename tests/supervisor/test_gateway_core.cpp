@@ -250,6 +250,52 @@ TEST_F(GatewayCoreTest, TheSameControlsRelaxStillTurnsTorqueOff) {
   EXPECT_FALSE(core().new_control_hold());
 }
 
+// Issue 26 item 2: a gateway restarted under a standing robot (the servos kept torque through a
+// kill -9) holds where the joints are, torque on, whatever the new control commands, until it
+// stands; a RELAX it accepts then turns torque off explicitly.
+TEST_F(GatewayCoreTest, TorqueFoundOnAtStartIsHeldWhereTheJointsAreUntilARelaxIsCommanded) {
+  fake_.torque_found = true;
+  core();
+  EXPECT_TRUE(core().torque_adopted());
+  EXPECT_TRUE(core().new_control_hold());
+  const JointVector stand = core().stand();
+  run(10);  // no control yet
+  core().gait(false);  // the new control's first GaitState: RELAXED, no command
+  run(20, &stand);     // its commands (the standing pose) are not followed
+  ASSERT_EQ(fake_.writes.size(), 30u);
+  for (const auto& w : fake_.writes) {
+    EXPECT_TRUE(w.torque_enable);
+    EXPECT_EQ(max_diff(w.position, start_), 0.0) << "a goal away from where the joints were";
+  }
+  EXPECT_FALSE(core().relaxed());
+  core().gait(false, false, /*relax_commanded=*/true);  // hexapod_cmd relax
+  run(1, &stand);
+  EXPECT_FALSE(fake_.writes.back().torque_enable);
+  EXPECT_FALSE(core().new_control_hold());
+  EXPECT_FALSE(core().torque_adopted());
+  EXPECT_TRUE(core().relaxed());
+}
+
+TEST_F(GatewayCoreTest, TorqueFoundOnAndAStandingGaitFollowsItsCommands) {
+  fake_.torque_found = true;
+  const JointVector goal = moved_goal();
+  core().gait(true);  // a control that was standing all along
+  run(30, &goal);
+  EXPECT_FALSE(core().new_control_hold());
+  EXPECT_TRUE(fake_.writes.back().torque_enable);
+  EXPECT_LT(max_diff(state_.position, goal), 1e-9);
+}
+
+TEST_F(RelaxAtStartWithoutGait, TorqueFoundOnHoldsWhereTheJointsAreBeforeTheFirstCommand) {
+  fake_.torque_found = true;
+  core();
+  run(10);
+  for (const auto& w : fake_.writes) {
+    EXPECT_TRUE(w.torque_enable);
+    EXPECT_EQ(max_diff(w.position, start_), 0.0);
+  }
+}
+
 TEST_F(NoGait, AClosedBackendIsReportedForTheShellToStop) {
   core();
   fake_.fail_read(2, 100, HwResult::kClosed);

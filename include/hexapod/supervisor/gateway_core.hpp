@@ -59,8 +59,11 @@ class GatewayCore {
 
   // Reads the robot once and starts from where its joints are. A joint whose position is unknown
   // turns hold_at_start off (torque stays off until the first command); unknown_joints says how many.
+  // Hardware that reports torque on (torque_found_on) is held there, torque on: hold_at_start, and
+  // with follow_gait the new-control hold, which a commanded RELAX ends with torque off.
   hw::HwResult start(hw::RobotState& state);
   std::size_t unknown_joints() const { return unknown_joints_; }
+  bool torque_adopted() const { return torque_adopted_; }  // until that hold ends
 
   void command(const JointVector& goal, double now);  // a valid joint command, taken at now (s)
   // The control service's GaitState: out of RELAX? new_writer: from another writer than the last
@@ -106,6 +109,7 @@ class GatewayCore {
   double last_command_ = -1.0;
   bool gait_active_ = false, conflicted_ = false, relaxed_ = false;
   bool new_control_hold_ = false;  // see gait()
+  bool torque_adopted_ = false;    // see start()
   std::size_t unknown_joints_ = 0;
 };
 
