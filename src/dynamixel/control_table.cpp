@@ -80,7 +80,7 @@ std::string bytes_text(const std::uint8_t* b, std::size_t n) {
 }  // namespace
 
 hw::HwResult DynamixelBackend::write_control_table() {
-  // Reads registers 17-49 of s into span; false (last_error_ set, ports closed) if it fails.
+  // Reads registers 17-49 of s into span; false (last_error_ and failed set) if it fails.
   hw::HwResult failed = hw::HwResult::kOk;
   const auto read_span = [&](Servo& s, const std::string& who, const char* when, Span& span) {
     Packet p;
@@ -96,10 +96,7 @@ hw::HwResult DynamixelBackend::write_control_table() {
     failed = tx == Tx::kClosed ? hw::HwResult::kClosed : hw::HwResult::kTimeout;
     return false;
   };
-  for (std::size_t k = 0; k < kJoints; ++k) {
-    Servo& s = servos_[k];
-    s.torque = false;
-  }
+  set_torque(false);  // until read
   for (std::size_t k = 0; k < kJoints; ++k) {
     Servo& s = servos_[k];
     const JointSpec& joint = model_.joint(k);

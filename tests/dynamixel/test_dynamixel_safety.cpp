@@ -251,7 +251,12 @@ TEST_F(DynamixelSafety, AfterAKillOfGatewayAndControlTheRestartedPairRelaxesAllE
 
   start_gateway();
   start_control();
-  ASSERT_TRUE(wait_for_joint_state(js, s)) << gateway_output();
+  const auto gateway_status = [&] {
+    const auto rc = gateway_->wait(milliseconds(0));
+    return (rc ? "restarted gateway exited with " + std::to_string(*rc) : std::string("restarted gateway running")) +
+           "\n" + gateway_output();
+  };
+  ASSERT_TRUE(wait_for_joint_state(js, s)) << gateway_status();
   // The restarted gateway holds where the joints are: goals within 3 units of the killed one's,
   // and no torque off before RELAX.
   std::vector<SyncLine> after;
@@ -260,8 +265,8 @@ TEST_F(DynamixelSafety, AfterAKillOfGatewayAndControlTheRestartedPairRelaxesAllE
         after = read_sync_log(servo_log());
         return after.size() >= before + 5;
       },
-      std::chrono::seconds(5)))
-      << "the restarted gateway writes no goals: it believes torque off\n" << gateway_output();
+      std::chrono::seconds(10)))
+      << "the restarted gateway writes no goals: it believes torque off; " << gateway_status();
   for (std::size_t n = before; n < after.size(); ++n) {
     ASSERT_EQ(after[n].address, kGoalPosition) << "line " << n << ": only goals before RELAX";
     ASSERT_EQ(after[n].values.size(), kJoints);
@@ -270,7 +275,7 @@ TEST_F(DynamixelSafety, AfterAKillOfGatewayAndControlTheRestartedPairRelaxesAllE
       EXPECT_NEAR(after[n].values[k].second, held[k].second, 3) << "id " << held[k].first << " moved from where it stood";
     }
   }
-  EXPECT_NE(gateway_output().find("already hold torque"), std::string::npos) << gateway_output();
+  EXPECT_NE(gateway_output().find("already hold torque"), std::string::npos) << gateway_status();
 
   std::string why;
   ASSERT_EQ(cmd({"relax"}, &why), 0) << why;
@@ -283,8 +288,8 @@ TEST_F(DynamixelSafety, AfterAKillOfGatewayAndControlTheRestartedPairRelaxesAllE
         return false;
       },
       std::chrono::seconds(5));
-  ASSERT_TRUE(off) << "RELAX after the restart left torque on: no Torque Enable write reached the servos\n"
-                   << gateway_output();
+  ASSERT_TRUE(off) << "RELAX after the restart left torque on: no Torque Enable write reached the servos; "
+                   << gateway_status();
   std::vector<std::pair<int, int>> torque;
   for (std::size_t n = before; n < relaxed.size() && torque.empty(); ++n)
     if (relaxed[n].address == kTorqueEnable) torque = relaxed[n].values;

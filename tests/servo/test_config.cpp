@@ -33,6 +33,15 @@ TEST(ServoControlConfig, MissingSectionOrKeysKeepTheDefaults) {
   expect_manual_defaults(c.rx28);
 }
 
+TEST(ServoControlConfig, AlarmRegistersDefaultToTheFactoryValueAndAreRead) {
+  const ServoControl c = parse_servo_control("servo_control:\n  RX-64: {alarm_shutdown: 4, alarm_led: 127}\n", "t");
+  EXPECT_EQ(c.rx64.alarm_shutdown, 4);
+  EXPECT_EQ(c.rx64.alarm_led, 127);
+  EXPECT_EQ(c.rx28.alarm_shutdown, kFactoryAlarm);
+  EXPECT_EQ(c.rx28.alarm_led, kFactoryAlarm);
+  EXPECT_THROW(parse_servo_control("servo_control:\n  RX-28: {alarm_shutdown: 128}\n", "t"), ConfigError);
+}
+
 TEST(ServoControlConfig, RefusesUnknownKeysAndValuesOutsideTheWriteRanges) {
   const char* bad[] = {
       "servo_control:\n  RX-28: {compliance: 3}\n",
