@@ -220,6 +220,8 @@ int main(int argc, char** argv) {
         return kExitInterrupted;
       }
       while (reader.take_latest(state)) {
+        // Another sender's refused command changes nothing here (a stale renewal, a bad request).
+        if (state.last_command_id() != msg.command_id() && !state.last_command_accepted()) continue;
         if (state.last_command_id() != msg.command_id()) {
           std::printf("walk ended by command %u of another sender after %.1f s\n", state.last_command_id(),
                       std::chrono::duration<double>(Clock::now() - start).count());

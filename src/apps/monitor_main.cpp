@@ -191,7 +191,8 @@ int main(int argc, char** argv) {
       for (const auto& g : gait_s) {  // once accepted, another sender's command or a refusal ends teleop's walk
         const bool ours = g.data.last_command_id() == teleop_walk_id;
         if (ours && g.data.last_command_accepted()) teleop_confirmed = true;
-        if (teleop_walking && ((ours && !g.data.last_command_accepted()) || (!ours && teleop_confirmed))) teleop_walking = false;
+        if (teleop_walking && ((ours && !g.data.last_command_accepted()) || (!ours && teleop_confirmed && g.data.last_command_accepted())))
+          teleop_walking = false;
       }
       count(st.diagnostics, diag.take_all(diag_s));
       if (!imu_s.empty()) {

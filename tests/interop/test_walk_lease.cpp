@@ -159,6 +159,30 @@ TEST_F(WalkLease, AFrozenOperatorStopsTheRobotWithinOneLease) {
   EXPECT_TRUE(robot_->running()) << robot_->logs();
 }
 
+// Another sender's command that the control refuses (here a stale renewal: a RENEW of a walk
+// that is not running) changes nothing for the walk --for that is running: it keeps renewing.
+TEST_F(WalkLease, ARefusedCommandOfAnotherSenderDoesNotEndTheWalk) {
+  auto writer = ctx_->create_writer<hexapod_msgs::msg::GaitCommand>(dds::topics::kGaitCommand, profiles::kGaitCommand.writer);
+  const auto start = Clock::now();
+  Child walker(cmd_argv({"walk", "--for", "60", "--lease", "2", "--gait-period", "0.8"}), dds::test::temp_path("walker.err"),
+               dds::test::temp_path("walker.out"));
+  ASSERT_TRUE(watch_until_walking(10.0, start)) << walker.stderr_text() << robot_->logs();
+  hexapod_msgs::msg::GaitCommand stale;
+  stale.command(hexapod_msgs::msg::GaitCommand_Constants::RENEW);
+  stale.command_id(77);
+  for (int i = 0; i < 3; ++i) {
+    stale.header().stamp(dds::ros_now());
+    writer.write(stale);
+    watch(0.3, start);
+  }
+  EXPECT_FALSE(last.last_command_id() == 77 && last.last_command_accepted());
+  watch(2.5, start);  // more than a lease: the walker renewed through the refusals
+  EXPECT_TRUE(walker.running()) << walker.stdout_text() << walker.stderr_text();
+  EXPECT_LT(stood_at, 0.0) << "stood at " << stood_at << " s: the refusal ended the walk";
+  walker.signal(SIGTERM);
+  EXPECT_EQ(walker.wait(std::chrono::seconds(10)).value_or(-1), 130) << walker.stderr_text();
+}
+
 // SIGTERM (or Ctrl-C) to walk --for stops the robot at once (a STOP, not the lease) and exits 130.
 TEST_F(WalkLease, SigtermToTheWalkerSendsStop) {
   const auto start = Clock::now();
