@@ -1,4 +1,5 @@
 #include "hexapod/service/control.hpp"
+#include "hexapod/service/realtime.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -352,7 +353,8 @@ int ControlService::Impl::run() {
                             {"cmd_vel_received", twists_received}, {"cmd_vel_rejected", twists_rejected},
                             {"gait_commands", {{"received", commands_received}, {"accepted", commands_accepted},
                                                {"rejected", rejected}, {"rejected_by_kind", rejected_by_kind}}},
-                            {"samples_rejected", rejections_json(dds.rejections())}};
+                            {"samples_rejected", rejections_json(dds.rejections())},
+                            {"memory_locked_kib", locked_kib()}};  // 0 without --mlockall
   if (window_open)
     j["window"] = {{"from_s", o.common.stats_after}, {"ticks", sup.ticks() - window_ticks},
                    {"joint_state_deadline_missed", js_missed_in_run - window_js}, {"imu_deadline_missed", imu_missed_in_run - window_imu},

@@ -1,4 +1,5 @@
 #include "hexapod/service/gateway.hpp"
+#include "hexapod/service/realtime.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -467,6 +468,7 @@ int GatewayService::Impl::run() {
                       {"latency_p99_us", latency.percentile_us(99)}, {"latency_max_us", latency.max_us()},
                       {"backend_errors", hw_errors}, {"lockstep", o.lockstep}, {"lockstep_resends", lockstep_resends}, {"period_ms", o.common.period_ms}};
   j["samples_rejected"] = rejections_json(dds.rejections());
+  j["memory_locked_kib"] = locked_kib();  // 0 without --mlockall
   j["state_deadline_offered_missed"] = state_offered_missed_in_run;
   j["state_deadline_offered_missed_total"] = js_writer.status().deadline_missed;
   if (window_open) {

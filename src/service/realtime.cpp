@@ -94,6 +94,15 @@ bool can_lock_all_memory(std::string* why) {
   return false;
 }
 
+long locked_kib() {
+  // Locked: resident pages of locked mappings. VmLck (/proc/self/status) counts the mappings
+  // whole, touched or not, so with MCL_ONFAULT it says nothing about what is held in RAM.
+  std::ifstream rollup("/proc/self/smaps_rollup");
+  for (std::string line; std::getline(rollup, line);)
+    if (line.rfind("Locked:", 0) == 0) return std::stol(line.substr(7));
+  return -1;
+}
+
 namespace {
 
 [[gnu::noinline]] void touch_stack(int kib) {
@@ -126,7 +135,9 @@ RealtimeState apply_realtime(const RealtimeOptions& o, int default_priority, boo
   }
   if (o.lock_memory) {
     if (std::string why; !can_lock_all_memory(&why)) throw std::runtime_error("--mlockall: " + why);
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    // MCL_ONFAULT: a page is locked once touched, not when mapped. Without it every thread's
+    // 8 MiB stack and every pool Fast DDS reserves was locked whole (0.4-0.9 GB a service).
+    if (mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT) != 0)
       throw std::runtime_error(std::string("--mlockall: ") + std::strerror(errno) +
                                " (raise the locked-memory limit, ulimit -l unlimited, or give CAP_IPC_LOCK)");
     mallopt(M_TRIM_THRESHOLD, -1);
@@ -160,7 +171,7 @@ RealtimeSetup setup_realtime(const RealtimeOptions& o, const char* service, doub
   if (!o.event_log.empty()) s.events = std::make_unique<dds::EventLog>(o.event_log);
   s.state = apply_realtime(o, default_priority, allow_realtime);
   spdlog::info("{}: {} on CPUs {}{}", service, s.state.sched, s.state.cpus_json(),
-               s.state.memory_locked ? ", memory locked" : "");
+               s.state.memory_locked ? ", memory locked (" + std::to_string(locked_kib()) + " KiB so far)" : "");
   if (s.events) s.events->start(service, period_ms, s.state.cpus_json(), s.state.sched);
   return s;
 }

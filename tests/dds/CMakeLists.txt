@@ -29,7 +29,7 @@ gtest_discover_tests(test_security PROPERTIES TIMEOUT 120 LABELS security)
 # Bad configuration end to end: hexapod_gateway and hexapod_control given broken files exit 2.
 # (hexapod_test_support: the domain leases of process.hpp and HEXAPOD_DEFAULT_QOS_FILE.)
 add_executable(test_bad_config test_bad_config.cpp)
-target_link_libraries(test_bad_config PRIVATE hexapod_dds GTest::gmock GTest::gtest_main hexapod_test_support hexapod_warnings)
+target_link_libraries(test_bad_config PRIVATE hexapod_dds nlohmann_json::nlohmann_json GTest::gmock GTest::gtest_main hexapod_test_support hexapod_warnings)
 target_compile_definitions(test_bad_config PRIVATE
   HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>")
 add_dependencies(test_bad_config hexapod_gateway hexapod_control)

@@ -1,6 +1,7 @@
 // Bad configuration given to the real executables (hexapod_gateway, hexapod_control): malformed
 // and hostile QoS XML, broken robot descriptions, a rule file with unknown terms. Each must exit 2
 // (bad configuration) promptly with a message naming the file and the problem; never crash or hang.
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -8,6 +9,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "run.hpp"
 
@@ -197,6 +199,27 @@ TEST_P(BadConfig, MlockallWithALockedMemoryLimitTooLow) {
   const auto r = run(a, seconds(15));
   EXPECT_EQ(r.rc, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("--mlockall: the locked-memory limit is 8192 KiB and the process lacks CAP_IPC_LOCK"));
+}
+
+// --mlockall locks what the service touches (MCL_ONFAULT), not every mapping whole (each
+// thread's 8 MiB stack, Fast DDS's reserved pools). Alone on loopback, 2 s: 98 MB locked before
+// (MCL_FUTURE populating every mapping), 22 MB after. The summary says how much is locked in RAM
+// at the end; 64 MiB is a bound between the two.
+TEST_P(BadConfig, MlockallLocksWhatItTouchesAndTheSummarySaysHowMuch) {
+  const std::string summary = temp_path("locked.json");
+  files_.push_back(summary);
+  std::vector<std::string> a{std::string(HEXAPOD_BIN_DIR) + "/" + GetParam(), "--profile", "hexapod_participant_loopback",
+                             "--duration", "2", "--mlockall", "--summary", summary};
+  if (std::string(GetParam()) == "hexapod_gateway") a.insert(a.end(), {"--backend", "loopback"});
+  const auto r = run(a, seconds(15));
+  ASSERT_EQ(r.rc, 0) << r.output;
+  const auto j = nlohmann::json::parse(read(summary), nullptr, false);
+  ASSERT_TRUE(j.is_object()) << read(summary);
+  const long kib = j.value("memory_locked_kib", -1L);
+  std::printf("%s --mlockall: %ld KiB locked at the end\n", GetParam(), kib);
+  ::testing::Test::RecordProperty("memory_locked_kib", static_cast<int>(kib));
+  EXPECT_GT(kib, 0);
+  EXPECT_LT(kib, 64L * 1024);
 }
 
 TEST_P(BadConfig, EventLogThatCannotBeWritten) {

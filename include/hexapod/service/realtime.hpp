@@ -16,7 +16,7 @@ namespace hexapod::service {
 struct RealtimeOptions {
   int priority = -1;        // SCHED_FIFO priority; -1: the service's default (tried, degrades); 0: SCHED_OTHER
   std::string cpus;         // "0", "1,3", "0-2": the CPUs every thread may run on; empty: all
-  bool lock_memory = false; // mlockall(MCL_CURRENT | MCL_FUTURE), and freed memory kept (no trim, no mmap)
+  bool lock_memory = false; // mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT), and freed memory kept (no trim, no mmap)
   int prefault_kib = 0;     // stack and heap touched at start so the loop takes no page fault on them
   std::string event_log;    // JSON lines of deadline misses, overruns, late wake-ups (dds/event_log.hpp)
 };
@@ -34,6 +34,10 @@ std::vector<int> parse_cpu_list(const std::string& text);
 // locked-memory limit is unlimited, or the process has CAP_IPC_LOCK. Otherwise a later allocation
 // past the limit would fail (a crash, not a slow page); *why says which limit and the fix.
 bool can_lock_all_memory(std::string* why);
+
+// The process's memory locked in RAM now, KiB (Locked: of /proc/self/smaps_rollup, resident pages
+// of locked mappings); -1 when it cannot be read.
+long locked_kib();
 
 // What apply_realtime() got: the scheduling and CPUs actually in force.
 struct RealtimeState {
