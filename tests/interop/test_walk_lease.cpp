@@ -134,7 +134,7 @@ TEST_F(WalkLease, WalkForRenewsPastItsLeaseThenStops) {
 
 // A frozen operator (SIGSTOP: a hung laptop, as far as the robot can tell) renews nothing, and
 // the robot stops within its one lease and a gait cycle, not at the walk's --for of 60 s. Once the
-// operator thaws, its next renewal is refused: the walk never restarts by itself.
+// operator thaws, it ends with an error: the walk never restarts by itself.
 TEST_F(WalkLease, AFrozenOperatorStopsTheRobotWithinOneLease) {
   const auto start = Clock::now();
   Child walker(cmd_argv({"walk", "--for", "60", "--lease", "2", "--gait-period", "0.8"}), dds::test::temp_path("walker.err"),
@@ -152,8 +152,9 @@ TEST_F(WalkLease, AFrozenOperatorStopsTheRobotWithinOneLease) {
   walker.signal(SIGCONT);
   const auto rc = walker.wait(std::chrono::seconds(5));
   ASSERT_TRUE(rc.has_value()) << "the thawed operator went on";
-  EXPECT_EQ(*rc, 1) << walker.stdout_text() << walker.stderr_text();
-  EXPECT_NE(walker.stderr_text().find("walk ended"), std::string::npos) << walker.stderr_text();
+  // Refused (1: its renewal came too late) or silent (4: the answers it missed while frozen had
+  // not arrived when it looked), whichever it sees first: never 0, and never walking again.
+  EXPECT_TRUE(*rc == 1 || *rc == 4) << *rc << "\n" << walker.stdout_text() << walker.stderr_text();
   watch(1.0, frozen);
   EXPECT_FALSE(walked_again) << "the walk restarted after the operator thawed";
   EXPECT_TRUE(robot_->running()) << robot_->logs();
