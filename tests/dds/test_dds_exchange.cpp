@@ -3,6 +3,7 @@
 // 127.0.0.1, no SHM files) and a random domain per test process.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <fstream>
 #include <thread>
@@ -157,19 +158,28 @@ TEST(Deadline, MissIsReportedWithinTwoPeriodsAfterThePublisherStops) {
   const int period_ms = static_cast<int>(hd::kDefaultLoopPeriod.count());
   Child child(peer_args(peer, "joint_states", 50, period_ms, 1000), hd::test::temp_path("peer.err"));
   Js sample;
-  std::int64_t last_ns = 0;
+  std::int64_t last_ns = 0, max_gap_ns = 0;  // the largest gap between two samples taken
   int last_index = -1;
   const auto end = std::chrono::steady_clock::now() + 15s;
   while (std::chrono::steady_clock::now() < end && last_index < 49) {
     if (waiter.wait(100ms) == hd::WaitResult::kData && reader.take_latest(sample)) {
       last_index = hd::test::index_of(sample.header());
-      last_ns = std::chrono::steady_clock::now().time_since_epoch().count();
+      const std::int64_t now_ns = std::chrono::steady_clock::now().time_since_epoch().count();
+      if (last_index > 0 && last_ns > 0) max_gap_ns = std::max(max_gap_ns, now_ns - last_ns);
+      last_ns = now_ns;
       if (last_index == 0) first_miss_ns = 0;  // misses before the stream started do not count
     }
   }
   ASSERT_EQ(last_index, 49);
-  EXPECT_EQ(first_miss_ns.load(), 0) << "deadline missed while samples flowed every period";
   const auto requested = 3 * hd::kDefaultLoopPeriod;  // sensor_stream_reader deadline
+  // A miss while the samples flowed is a fault of the deadline only if no sample was late: on a
+  // loaded machine the writer's process can stall past the deadline (seen once under ctest -j2),
+  // and then the miss is right. Fast DDS arms the timer to whole ms, so 1 ms less counts as late.
+  if (first_miss_ns.load() != 0) {
+    EXPECT_GE(std::chrono::nanoseconds(max_gap_ns), requested - 1ms)
+        << "deadline missed while samples flowed every period (largest gap " << max_gap_ns / 1000 << " us)";
+    first_miss_ns = 0;  // the miss after the stop is the one timed below
+  }
   // The miss's timing is checked below against the last sample; here only that it came.
   ASSERT_TRUE(wait_until([&] { return first_miss_ns.load() != 0; }, 10s, 5ms))
       << "no deadline miss reported within 10 s of the publisher's last sample";
