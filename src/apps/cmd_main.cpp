@@ -233,9 +233,10 @@ int main(int argc, char** argv) {
         }
         answered = Clock::now();
       }
-      if (Clock::now() - answered > std::chrono::duration<double>(lease)) {
+      // GaitState comes at least once a second with this walk as its last command.
+      if (Clock::now() - answered > std::chrono::duration<double>(lease + 2.0)) {
         std::fprintf(stderr, "hexapod_cmd: no answer from the control service for %.1f s: the robot stops by itself at the "
-                     "end of its lease\n", lease);
+                     "end of its lease\n", lease + 2.0);
         return kExitTimeout;
       }
       if (Clock::now() >= next) {

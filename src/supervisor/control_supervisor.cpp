@@ -74,7 +74,11 @@ std::string ControlSupervisor::command(double now, std::uint32_t id, const GaitR
                                        const std::string& decode_error, Refusal& kind) {
   std::string why = decode_error;
   if (why.empty() && req.renew) {
+    // Not a verdict of its own: GaitState keeps one last command, and a stale sender's renewals
+    // must not hide another sender's verdict. Told only when the walk it renews was the last
+    // command and has ended (its sender then stops); an accepted one changes nothing visible.
     why = renew(now, id, req.lease, kind);
+    if (why.empty() || id != last_command_id_) return why;
   } else if (why.empty()) {
     why = apply(now, req, kind);
     if (why.empty() && req.type == GaitCommandType::kWalk) walk_id_ = id;

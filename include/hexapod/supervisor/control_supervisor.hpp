@@ -9,7 +9,8 @@
 //                 robot clock, the walk lease (an expired WALK stops at the next safe phase), a tick
 //   gait command  admission by the faults (sensor_watch.hpp), then the gait's own checks; an
 //                 accepted WALK starts a lease, a RENEW of the running walk's id extends it (and
-//                 nothing else: a renewal never restarts a walk), anything else ends it
+//                 nothing else: a renewal never restarts a walk), anything else ends it; a RENEW
+//                 is a verdict only when refused for the last command's own walk
 //   cmd_vel       a WALK at the Twist on a lease of kCmdVelTimeout; a zero Twist stops
 // Leases run on the caller's clock (now, s): a walk needs a live sender, whatever the robot's
 // clock does (a lockstep simulation runs faster or slower than the wall).
