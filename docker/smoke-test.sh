@@ -173,7 +173,7 @@ brun hexapod-entrypoint state_publisher --help > /dev/null || fail "hexapod_stat
 
 # --- 3. the services in the container, the tools on the host --------------------------------------
 phase "services up, topics seen"
-# A domain outside the tests' 100..229, leased with their lock files (include/hexapod/proc/domain_lease.hpp).
+# A domain outside the tests' 1..100 (and outside the ephemeral port range), leased with their lock files (include/hexapod/proc/domain_lease.hpp).
 domain=""
 for id in 230 231 232; do
   exec {lock_fd}> "/tmp/hexapod-dds-domain-$id.lock"

@@ -93,6 +93,8 @@ Context::Context(ContextOptions options) : options_(std::move(options)) {
                    std::to_string(kMaxDomainId) + ")");
   }
 
+  if (const std::string why = ephemeral_overlap(domain_id_, ephemeral_ports()); !why.empty()) spdlog::warn("{}", why);
+
   check_qos_file(options_.qos_file);  // missing / malformed: error with the file and line
   require_profile(options_.qos_file, "participant", options_.participant_profile);
 

@@ -1,6 +1,7 @@
 #include "hexapod/dds/domain.hpp"
 
 #include <cstdlib>
+#include <fstream>
 #include <string>
 
 #include "hexapod/dds/error.hpp"
@@ -31,6 +32,29 @@ std::uint32_t domain_id_from_env() {
   const char* text = std::getenv("ROS_DOMAIN_ID");
   if (text == nullptr || *text == '\0') return 0;
   return parse_domain_id(text);
+}
+
+PortRange domain_ports(std::uint32_t domain_id) {
+  const std::uint32_t first = 7400 + 250 * domain_id;
+  return {first, first + 249};
+}
+
+std::optional<PortRange> ephemeral_ports() {
+  std::ifstream in("/proc/sys/net/ipv4/ip_local_port_range");
+  PortRange r;
+  if (!(in >> r.first >> r.last) || r.first > r.last) return std::nullopt;
+  return r;
+}
+
+std::string ephemeral_overlap(std::uint32_t domain_id, const std::optional<PortRange>& ephemeral) {
+  if (!ephemeral) return "";
+  const PortRange d = domain_ports(domain_id);
+  if (d.last < ephemeral->first || d.first > ephemeral->last) return "";
+  return "DDS domain " + std::to_string(domain_id) + " uses UDP ports " + std::to_string(d.first) + "-" +
+         std::to_string(d.last) + ", inside this host's ephemeral range " + std::to_string(ephemeral->first) + "-" +
+         std::to_string(ephemeral->last) +
+         ": another program's socket may take one of them, and Fast DDS then misses or mixes up peers; "
+         "use a domain whose ports lie outside it (with Linux's default range: 0-100 or 215-232)";
 }
 
 }  // namespace hexapod::dds

@@ -38,7 +38,7 @@ void add_run_options(CLI::App& app, Cli& c) {
       ->capture_default_str()->check(CLI::Range(0.0, 10.0));
   app.add_option("--run-timeout", r.run_timeout_s, "Wall-clock seconds one run may take")->capture_default_str()->check(CLI::Range(5.0, 3600.0));
   app.add_option("--jobs", c.jobs, "Runs in parallel (each on its own DDS domain)")->capture_default_str()->check(CLI::Range(1, 8));
-  app.add_option("--domain", c.domain, "First DDS domain id (run k uses domain + k); default: a free one per run in 100..229")
+  app.add_option("--domain", c.domain, "First DDS domain id (run k uses domain + k); default: a free one per run in 1..100")
       ->check(CLI::Range(0, static_cast<int>(dds::kMaxDomainId)));
   app.add_option("--bin-dir", r.bin_dir, "Where hexapod_gateway and hexapod_control are (default: next to this program)");
   app.add_option("--qos", r.qos_file, "QoS profile file")->capture_default_str();

@@ -204,7 +204,7 @@ int run_dds_mode(Cli& c, const RobotModel& model) {
     if (c.domain >= 0) {
       domains[k] = static_cast<std::uint32_t>((static_cast<std::size_t>(c.domain) + k) % (hexapod::dds::kMaxDomainId + 1));
     } else {
-      leases.emplace_back(100, 229);
+      leases.emplace_back(1, 100);
       domains[k] = leases.back().id();
     }
   }

@@ -107,6 +107,19 @@ TEST(Domain, ReadsRosDomainIdFromTheEnvironment) {
   ::unsetenv("ROS_DOMAIN_ID");
 }
 
+TEST(Domain, NamesADomainWhosePortsLieInTheEphemeralRange) {
+  const hd::PortRange linux_default{32768, 60999};
+  EXPECT_EQ(hd::domain_ports(0).first, 7400u);
+  EXPECT_EQ(hd::domain_ports(101).last, 32899u);  // 101 ends above 32768, but its participants use the lowest ports
+  EXPECT_EQ(hd::ephemeral_overlap(100, linux_default), "");
+  EXPECT_EQ(hd::ephemeral_overlap(215, linux_default), "");
+  EXPECT_EQ(hd::ephemeral_overlap(232, linux_default), "");
+  const std::string why = hd::ephemeral_overlap(150, linux_default);
+  EXPECT_NE(why.find("UDP ports 44900-45149"), std::string::npos) << why;
+  EXPECT_NE(why.find("32768-60999"), std::string::npos) << why;
+  EXPECT_EQ(hd::ephemeral_overlap(150, std::nullopt), "");  // unreadable: no claim
+}
+
 TEST(RosTime, SplitsLikeRos2) {
   auto t = hd::to_ros_time(std::chrono::nanoseconds(-1'700'000'000));
   EXPECT_EQ(t.sec(), -2);

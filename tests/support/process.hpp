@@ -36,10 +36,12 @@ class Child : public hexapod::proc::ChildProcess {
 };
 
 // A domain id of its own for each test, leased for the life of the test process, so tests that
-// ctest runs in parallel (and experiment runs) never share one.
+// ctest runs in parallel (and experiment runs) never share one. 1..100: their ports lie below
+// Linux's ephemeral range (hexapod::dds::ephemeral_overlap); with 100..229 two tests' robots once
+// met (Fast DDS 2.9 takes an announcement from any domain whose datagram reaches its port).
 inline std::uint32_t random_domain() {
   static std::vector<DomainLease> leases;
-  leases.emplace_back(100, 229);
+  leases.emplace_back(1, 100);
   return leases.back().id();
 }
 
