@@ -181,7 +181,12 @@ int main(int argc, char** argv) {
     writer.write(msg);
     const int v = verdict(msg.command_id(), deadline);
     if (v < 0) {
-      if (interrupted.load()) return kExitInterrupted;
+      if (interrupted.load()) {
+        // The walk may be accepted already (its verdict on the way): a SIGTERM must not leave it
+        // walking until its lease ends.
+        if (code == 1) std::printf("interrupted before the verdict: stop %s\n", stop() > 0 ? "accepted" : "not answered");
+        return kExitInterrupted;
+      }
       std::fprintf(stderr, "hexapod_cmd: no verdict for command %u within %.1f s\n", msg.command_id(), timeout);
       tell_parent(verdict_fd, kExitTimeout);
       return kExitTimeout;

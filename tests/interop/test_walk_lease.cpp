@@ -124,11 +124,15 @@ TEST_F(WalkLease, WalkForRenewsPastItsLeaseThenStops) {
   while (!(rc = walker.poll()) && since(start) < 20.0) watch(0.02, walking);
   ASSERT_TRUE(rc.has_value()) << "walk --for 4 still running after 20 s";
   EXPECT_EQ(*rc, 0) << walker.stdout_text() << walker.stderr_text();
-  EXPECT_LT(stood_at, 0.0) << "stood " << stood_at << " s into a renewed 4 s walk";
   EXPECT_GE(since(walking), 4.0 - 0.5) << "the walk ended before --for";
-  stood_at = -1.0;
-  watch(kGaitPeriod + kSlack, Clock::now());
-  EXPECT_GE(stood_at, 0.0) << "still walking after walk --for sent STOP";
+  // The renewals carried it past its 2 s lease (unrenewed, it stands within 2 + 0.8 s). It may
+  // stand on the STOP before the walker's process is gone: that is after --for.
+  if (stood_at >= 0.0) {
+    EXPECT_GE(stood_at, 4.0 - 0.5) << "stood " << stood_at << " s into a renewed 4 s walk";
+  } else {
+    watch(kGaitPeriod + kSlack, Clock::now());
+    EXPECT_GE(stood_at, 0.0) << "still walking after walk --for sent STOP";
+  }
   EXPECT_NE(walker.stdout_text().find("stop accepted"), std::string::npos) << walker.stdout_text();
 }
 
@@ -196,7 +200,9 @@ TEST_F(WalkLease, SigtermToTheWalkerSendsStop) {
   ASSERT_TRUE(rc.has_value());
   EXPECT_EQ(*rc, 130) << walker.stderr_text();
   watch(kGaitPeriod + kSlack + 0.3, term);
-  ASSERT_GE(stood_at, 0.0) << "still walking after the walker's SIGTERM";
+  ASSERT_GE(stood_at, 0.0) << "still walking after the walker's SIGTERM: phase " << phase << ", last command "
+                           << last.last_command_id() << (last.last_command_accepted() ? " accepted" : " refused") << " ("
+                           << last.reason() << "); walker: " << walker.stdout_text() << walker.stderr_text();
   EXPECT_LE(stood_at, kGaitPeriod + kSlack) << "stood at the lease's end, not on the STOP";
 }
 
