@@ -8,6 +8,7 @@
 
 #include <cctype>
 #include <ctime>
+#include <string>
 #include <vector>
 
 namespace hexapod::dds {
@@ -24,9 +25,13 @@ bool is_segment_lock(const std::string& name) {
   return true;
 }
 
+long long age_ms(const timespec& now, const timespec& then) {
+  return (static_cast<long long>(now.tv_sec) - then.tv_sec) * 1000 + (now.tv_nsec - then.tv_nsec) / 1000000;
+}
+
 }  // namespace
 
-int remove_stale_shm_segments(const std::string& dir, std::chrono::seconds min_age) {
+int remove_stale_shm_segments(const std::string& dir, std::chrono::milliseconds min_age) {
   DIR* d = ::opendir(dir.c_str());
   if (d == nullptr) return 0;
   std::vector<std::string> locks;
@@ -34,14 +39,15 @@ int remove_stale_shm_segments(const std::string& dir, std::chrono::seconds min_a
     if (is_segment_lock(e->d_name)) locks.emplace_back(e->d_name);
   ::closedir(d);
   int removed = 0;
-  const std::time_t now = std::time(nullptr);
+  timespec now{};
+  ::clock_gettime(CLOCK_REALTIME, &now);  // the clock of st_mtim
   for (const auto& lock : locks) {
     const std::string path = dir + "/" + lock;
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
     if (fd < 0) continue;
     struct stat st {};
     // Holding the lock while unlinking: an owner cannot appear in between.
-    if (::fstat(fd, &st) == 0 && now - st.st_mtime >= min_age.count() && ::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+    if (::fstat(fd, &st) == 0 && age_ms(now, st.st_mtim) >= min_age.count() && ::flock(fd, LOCK_EX | LOCK_NB) == 0) {
       const std::string segment = path.substr(0, path.size() - 3);
       ::unlink(segment.c_str());
       ::unlink(path.c_str());

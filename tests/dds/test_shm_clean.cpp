@@ -69,6 +69,15 @@ TEST_F(ShmClean, KeepsAYoungSegmentItsOwnerMayBeAboutToLock) {
   EXPECT_TRUE(exists("fastrtps_404fd5fc9068c80d_el"));
 }
 
+// The lock file's age is its owner's lifetime: a service killed 1 s after its start (a kill
+// storm's round) is cleaned up by its own restart.
+TEST_F(ShmClean, RemovesTheSegmentOfAParticipantThatLivedOneSecond) {
+  make("fastrtps_1c0ffee000000001", 1);
+  make("fastrtps_1c0ffee000000001_el", 1);
+  EXPECT_EQ(remove_stale_shm_segments(dir_), 1);
+  EXPECT_FALSE(exists("fastrtps_1c0ffee000000001_el"));
+}
+
 TEST_F(ShmClean, LeavesPortsAndOtherFilesAlone) {
   for (const char* name : {"fastrtps_port7411", "fastrtps_port7411_el", "sem.fastrtps_port7411_mutex", "fastrtps_short_el",
                            "fastrtps_0B7166B9106BA25B_el", "other_0b7166b9106ba25b_el"})
