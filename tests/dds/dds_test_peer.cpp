@@ -1,8 +1,13 @@
 // Test publisher, started by tests/dds in a process of its own:
-//   dds_test_peer QOS_FILE DOMAIN NAMESPACE TOPIC COUNT PERIOD_MS LINGER_MS
+//   dds_test_peer QOS_FILE DOMAIN NAMESPACE TOPIC COUNT PERIOD_MS LINGER_MS [go-on-sigusr1]
 // Waits (up to 10 s) for one matched reader, publishes samples 0..COUNT-1 of TOPIC's type every
 // PERIOD_MS, then keeps the writer alive for LINGER_MS without publishing, and exits 0.
+// go-on-sigusr1: after the match, waits (up to 10 s) for SIGUSR1 too, which the test sends once its
+// reader has matched this writer: a writer's match does not mean the reader matched it, and a
+// reliable sample written before then can be lost with keep-last history.
 // Any error (bad QoS file, unknown topic) is printed on stderr and exits 1, as a service would.
+#include <signal.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -16,12 +21,27 @@
 
 namespace {
 
+bool g_wait_for_go = false;
+
+// SIGUSR1 is blocked from main's start, so one sent early waits here instead of killing us.
+bool wait_for_go() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGUSR1);
+  const timespec limit{10, 0};
+  return sigtimedwait(&set, nullptr, &limit) == SIGUSR1;
+}
+
 template <class T>
 int publish(hexapod::dds::Context& context, int count, int period_ms, int linger_ms) {
   using hexapod::dds::test::TopicOf;
   auto writer = context.create_writer<T>(TopicOf<T>::name, TopicOf<T>::profile.writer);
   if (!writer.wait_for_readers(1, std::chrono::seconds(10))) {
     std::fprintf(stderr, "dds_test_peer: no reader matched on %s\n", context.topic_name(TopicOf<T>::name).c_str());
+    return 2;
+  }
+  if (g_wait_for_go && !wait_for_go()) {
+    std::fprintf(stderr, "dds_test_peer: no SIGUSR1 from the test within 10 s\n");
     return 2;
   }
   auto next = std::chrono::steady_clock::now();
@@ -40,10 +60,15 @@ int publish(hexapod::dds::Context& context, int count, int period_ms, int linger
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 8) {
-    std::fprintf(stderr, "usage: %s QOS_FILE DOMAIN NAMESPACE TOPIC COUNT PERIOD_MS LINGER_MS\n", argv[0]);
+  if (argc != 8 && !(argc == 9 && std::string(argv[8]) == "go-on-sigusr1")) {
+    std::fprintf(stderr, "usage: %s QOS_FILE DOMAIN NAMESPACE TOPIC COUNT PERIOD_MS LINGER_MS [go-on-sigusr1]\n", argv[0]);
     return 1;
   }
+  g_wait_for_go = argc == 9;
+  sigset_t usr1;
+  sigemptyset(&usr1);
+  sigaddset(&usr1, SIGUSR1);
+  pthread_sigmask(SIG_BLOCK, &usr1, nullptr);  // before any thread: Fast DDS's inherit the mask
   try {
     hexapod::dds::ContextOptions options;
     options.qos_file = argv[1];

@@ -1,14 +1,16 @@
 // Real Fast DDS participants in separate processes: dds_test_peer publishes each of our types
 // through the real profiles, this process receives them. Loopback participant profile (UDP on
 // 127.0.0.1, no SHM files) and a random domain per test process.
+#include <signal.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <atomic>
-#include <fstream>
-#include <thread>
 #include <chrono>
+#include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "hexapod/dds/context.hpp"
@@ -55,7 +57,12 @@ std::vector<int> exchange(int count) {
   auto reader = context.create_reader<T>(TopicOf<T>::name, TopicOf<T>::profile.reader);
   hd::Waiter waiter;
   waiter.attach(reader);
-  Child child(peer_args(peer, peer_topic(TopicOf<T>::name), count, 10, 300), hd::test::temp_path("peer.err"));
+  auto args = peer_args(peer, peer_topic(TopicOf<T>::name), count, 10, 300);
+  args.push_back("go-on-sigusr1");
+  Child child(args, hd::test::temp_path("peer.err"));
+  // The peer starts once this reader has matched its writer, so every sample can arrive.
+  EXPECT_TRUE(reader.wait_for_writers(1, std::chrono::milliseconds(10000))) << child.stderr_text();
+  child.signal(SIGUSR1);
   std::vector<int> received;
   std::vector<hd::Sample<T>> samples;
   const auto end = std::chrono::steady_clock::now() + 15s;
