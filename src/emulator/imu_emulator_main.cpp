@@ -57,7 +57,8 @@ int main(int argc, char** argv) {
   app.add_option("--link", link, "also make this symlink to the pty");
   app.add_option("--log", log_path, "append one line per configuration command received");
   double stop_after = 0.0;
-  app.add_option("--stop-after", stop_after, "stop sending after this many seconds, keep the port open (0: never)");
+  app.add_option("--stop-after", stop_after, "stop sending after this many seconds, keep the port open (0: never); "
+                 "then prints 'stopped sending after N frame sets'");
   app.add_option("--duration", duration, "exit after this many seconds (0: run until signalled)");
   int realtime = 0;
   app.add_option("--realtime", realtime, "SCHED_FIFO priority (0: normal scheduling); above the services' so a loaded host does not delay the device")
@@ -82,10 +83,15 @@ int main(int argc, char** argv) {
   std::string stdin_line;
   std::vector<std::uint8_t> cmd_buf;
   std::uint64_t sent = 0;
+  bool announced_stop = false;
   while (emulator::g_stop == 0) {
     const double now = emulator::now_s();
     if (duration > 0.0 && now - t_start > duration) break;
     const bool silent = stop_after > 0.0 && now - t_start > stop_after;
+    if (silent && !announced_stop) {
+      std::cout << "stopped sending after " << sent << " frame sets" << std::endl;  // a test waits for this line
+      announced_stop = true;
+    }
     if (silent) next_send = now + 1.0 / rate;
     if (now >= next_send) {
       next_send += 1.0 / rate;

@@ -67,7 +67,8 @@ int main(int argc, char** argv) {
   app.add_option("--ids", ids_text, "servo IDs, e.g. 1-18 or 1,2,5-7")->capture_default_str();
   app.add_option("--silent", opt.silent, "ID of a servo that never answers (repeatable)");
   double silent_after = 0.0;
-  app.add_option("--silent-after", silent_after, "the --silent servos answer until this many seconds have passed");
+  app.add_option("--silent-after", silent_after, "the --silent servos answer until this many seconds have passed "
+                 "(then the line 'silent: IDS' goes to stdout)");
   app.add_option("--error", error_specs, "ID:BITS error bits in every status of that servo, e.g. 14:0x20 (overload)");
   double error_after = 0.0, error_until = 0.0;
   app.add_option("--error-after", error_after, "the --error bits appear only after this many seconds (a fault while walking)")
@@ -158,9 +159,12 @@ int main(int argc, char** argv) {
     const int r = ::poll(&p, 1, 2);
     const double now = emulator::now_s();
     if (!dying.empty() && now - t_start > silent_after) {
+      std::string silenced;
       for (int id : dying) {
         if (auto* s = bus.find(id)) s->silent = true;
+        silenced += (silenced.empty() ? "" : ",") + std::to_string(id);
       }
+      std::cout << "silent: " << silenced << std::endl;  // a test waits for this line, not for a time
       dying.clear();
     }
     if (!pending_errors.empty() && now - t_start > error_after) {

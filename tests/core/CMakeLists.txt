@@ -8,6 +8,7 @@ add_executable(test_core
   test_gait.cpp test_gait_twist.cpp test_gait_periodic.cpp
   test_posture.cpp
   test_control_core.cpp
+  test_settle.cpp
 )
 target_include_directories(test_core PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(test_core PRIVATE hexapod_core hexapod_fuzzy ${orocos_kdl_LIBRARIES} GTest::gtest_main hexapod_test_support hexapod_warnings)

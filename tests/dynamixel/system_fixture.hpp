@@ -9,17 +9,19 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "process.hpp"
-#include "hexapod/dds/context.hpp"
 #include "hexapod/core/model.hpp"
+#include "hexapod/dds/context.hpp"
+#include "hexapod/dds/profiles.hpp"
 #include "process.hpp"
 #include "servo_log.hpp"
+#include "settle.hpp"
 
 namespace hexapod::test {
 
@@ -117,6 +119,21 @@ class SystemFixture : public ::testing::Test {
     }
     EXPECT_EQ(rc, 0) << why;
     return rc;
+  }
+
+  // Waits until the joints are at rest (the stand-up has no "done" signal): within one encoder
+  // count (300 deg / 1024 = 5.1 mrad) for 300 ms, at most 15 s.
+  bool joints_at_rest() {
+    auto states = ctx_->create_reader<sensor_msgs::msg::JointState>(dds::topics::kJointStates,
+                                                                    dds::profiles::kSensorStream.reader);
+    return wait_until_still(
+        [&]() -> std::optional<std::vector<double>> {
+          sensor_msgs::msg::JointState js;
+          std::optional<std::vector<double>> q;
+          while (states.take_latest(js)) q = js.position();
+          return q;
+        },
+        0.0052, std::chrono::milliseconds(300), std::chrono::seconds(15));
   }
 
   RobotModel model_;

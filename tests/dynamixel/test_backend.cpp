@@ -241,9 +241,9 @@ TEST_F(EmulatedRobot, DeadServoCostsAtMostItsBudget) {
   o.probe_every = 1000;
   auto backend = dx::make_dynamixel_backend(model_, o);
   ASSERT_EQ(backend->start(), HwResult::kOk);
-  // Past the emulator's --silent-after 0.5 s (its own clock, started before start()). Not polled:
-  // every read() is a cycle the dead-servo count below depends on.
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  // Until the emulator says servo 9 went silent (--silent-after 0.5 s on its own clock). Not by
+  // read(): every read() is a cycle the dead-servo count below depends on.
+  ASSERT_EQ(servos_->read_line(std::chrono::milliseconds(5000)), "silent: 9");
   hexapod::hw::RobotState st;
   const int k = joint_of_id(9);
   // Two cycles pay the full budget (2 attempts * 10 ms). The first is a timeout with the last good
@@ -344,9 +344,9 @@ TEST_F(EmulatedRobot, ImuGoesStaleWhenFramesStopAndGarbageIsCounted) {
     was_valid = was_valid || st.imu.valid;
   }
   EXPECT_TRUE(was_valid);
-  // Frames stop at 0.5 s of the emulator's own clock (started as it printed its port); not
-  // polled: a read() would drain the frames the next line drains.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Until the emulator says its frames stopped (0.5 s on its own clock); not by read(): a read()
+  // would drain the frames the next line drains.
+  EXPECT_EQ(imu_->read_line(std::chrono::milliseconds(5000)).rfind("stopped sending", 0), 0u);
   backend->read(seconds_since(t0), st);  // drains the frames sent until then
   hold_for(std::chrono::milliseconds(200));  // fixed: a silence past the 0.1 s stale timeout
   EXPECT_EQ(backend->read(seconds_since(t0), st), HwResult::kOk);  // stale is not a bus failure

@@ -68,9 +68,7 @@ TEST_F(DynamixelSystem, WalkingSendsTripodGoalsWithinTheJointLimitsToTheVirtualS
   // gait (a sensor fault, GaitState says so): such a window is walked once more.
   for (int attempt = 0; attempt < 3; ++attempt) {
     ASSERT_EQ(stand_when_ready(), 0);
-    // The rate-limited stand-up from q = 0. A fixed time: the gait is in step 1 from the accepted
-    // STAND on, and the gateway's rate limit reports no "reached".
-    std::this_thread::sleep_for(milliseconds(1500));
+    ASSERT_TRUE(joints_at_rest()) << gateway_output();  // the rate-limited stand-up from q = 0
     ASSERT_EQ(cmd({"walk", "--for", "600", "--background", "--controller", "none", "--gait-period", "1.6", "--step-height", "0.03"}), 0);
     first = goal_lines(servo_log()).size();
     hexapod_msgs::msg::GaitState g;

@@ -8,10 +8,12 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -20,6 +22,7 @@
 #include "hexapod/dds/context.hpp"
 #include "hexapod/dds/profiles.hpp"
 #include "robot_processes.hpp"
+#include "settle.hpp"
 
 namespace hexapod::interop_test {
 namespace {
@@ -77,6 +80,19 @@ struct RobotView {
   std::set<std::uint8_t> phases;
 };
 
+// Waits until robot ns's joints are at rest (its stand-up done): 0.2 mrad for 300 ms, at most 15 s.
+bool still(dds::Context& ctx, const std::string& ns) {
+  auto states = ctx.create_reader<sensor_msgs::msg::JointState>("/" + ns + "/joint_states", profiles::kSensorStream.reader);
+  return hexapod::test::wait_until_still(
+      [&]() -> std::optional<std::vector<double>> {
+        sensor_msgs::msg::JointState s;
+        std::optional<std::vector<double>> q;
+        while (states.take_latest(s)) q = s.position();
+        return q;
+      },
+      2e-4, std::chrono::milliseconds(300), std::chrono::seconds(15));
+}
+
 std::size_t count_in(const std::vector<std::uint64_t>& stamps, const std::set<std::uint64_t>& set) {
   std::size_t n = 0;
   for (auto s : stamps) n += set.count(s);
@@ -116,14 +132,14 @@ TEST(MultiRobot, EachControlCommandsOnlyItsOwnGatewayAndEachMonitorSeesOnlyItsRo
   RobotProcesses robot1(o1), robot2(o2);
   ASSERT_EQ(run("hexapod_cmd", "robot1", {"stand"}), 0);
   ASSERT_EQ(run("hexapod_cmd", "robot2", {"stand"}), 0);
-  // Both settle in their stance. A fixed time: the stand's motion has no "done" signal (GaitState
-  // is in step 1 from the accepted STAND on), and robot2 must be at rest before it is watched.
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
 
   dds::ContextOptions co;
   co.qos_file = HEXAPOD_DEFAULT_QOS_FILE;
   co.participant_profile = kProfile;
   dds::Context ctx(co);
+  // Both settle in their stance: robot2 must be at rest before it is watched.
+  ASSERT_TRUE(still(ctx, "robot1")) << robot1.logs();
+  ASSERT_TRUE(still(ctx, "robot2")) << robot2.logs();
   RobotView view1(ctx, "robot1"), view2(ctx, "robot2");
   ASSERT_EQ(run("hexapod_cmd", "robot1", {"walk", "--for", "600", "--background", "--gait-period", "0.8"}), 0);
   Child monitor1 = monitor("robot1");
@@ -220,7 +236,7 @@ TEST(MultiRobot, AnOverturnedRobotNeverHoldsTheOtherRobotsControl) {
   }
   ASSERT_TRUE(r2_faulted) << "r2 never reported its overturn\n" << r2.logs();
   ASSERT_EQ(run("hexapod_cmd", "r1", {"stand"}), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // the stand's motion (no "done" signal), then walk
+  ASSERT_TRUE(still(ctx, "r1")) << r1.logs();  // the stand's motion, then walk
   std::string out;
   ASSERT_EQ(run("hexapod_cmd", "r1", {"walk", "--for", "600", "--background", "--gait-period", "0.8"}, &out), 0) << out;
   Child monitor1 = monitor("r1");
