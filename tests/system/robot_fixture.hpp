@@ -76,6 +76,21 @@ class RobotFixture : public ::testing::Test {
     return rc.value_or(-1);
   }
 
+  // STAND through hexapod_cmd, sent again while the control service still waits for its first
+  // sensor data (a fresh start: "sensor data missing"), at most 10 s; any other refusal is final.
+  // Returns hexapod_cmd's last exit code; its output in *err.
+  int stand_when_ready(std::string* err = nullptr) {
+    std::string why;
+    int rc = -1;
+    for (const auto end = Clock::now() + std::chrono::seconds(10); Clock::now() < end;) {
+      rc = cmd({"stand"}, &why);
+      if (rc == 0 || why.find("sensor data missing") == std::string::npos) break;
+      std::this_thread::sleep_for(milliseconds(50));
+    }
+    if (err != nullptr) *err = why;
+    return rc;
+  }
+
   // A GaitCommand from the test's own participant (no process start-up, unlike cmd()) and the
   // control service's verdict: (accepted, reason), nullopt when none came within the timeout.
   using Verdict = std::optional<std::pair<bool, std::string>>;

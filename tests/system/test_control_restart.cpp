@@ -44,7 +44,7 @@ TEST_F(ControlRestart, ANewControlStartingRelaxedDoesNotDropAStandingRobot) {
                                                               "--backend", "sim", "--at-start", "relax"},
                                      dds::test::temp_path("gateway.err"));
   start_control();
-  ASSERT_EQ(cmd({"stand"}), 0);
+  ASSERT_EQ(stand_when_ready(), 0);
   // Risen to the standing pose, settled. Left a fixed time: "settled" (the simulated body at rest)
   // has no signal of its own, and the reference pose is taken here.
   std::this_thread::sleep_for(milliseconds(2500));
@@ -67,7 +67,7 @@ TEST_F(ControlRestart, ANewControlStartingRelaxedDoesNotDropAStandingRobot) {
   }
   EXPECT_TRUE(said) << "no /diagnostics status said why the gateway holds";
   // The new control stands: followed again; RELAX then turns torque off (the body settles).
-  ASSERT_EQ(cmd({"stand"}), 0);
+  ASSERT_EQ(stand_when_ready(), 0);
   hold_for(milliseconds(1000));  // fixed: the new control takes over and the robot must NOT drop meanwhile
   EXPECT_LT(max_diff(standing, positions(states)), 0.05);
   ASSERT_EQ(cmd({"relax"}), 0);

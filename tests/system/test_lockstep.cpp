@@ -19,7 +19,7 @@ class Lockstep : public RobotFixture {
   // reason GaitState reported, or "held" for a hold without one seen ("" if neither).
   std::string stall_while_walking(std::chrono::milliseconds stall, int times) {
     auto gait = ctx_->create_reader<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.reader);
-    EXPECT_EQ(cmd({"stand"}), 0);
+    EXPECT_EQ(stand_when_ready(), 0);
     // Lockstep loopback runs ~80x real time: a lease of simulated seconds lasts under a minute.
     EXPECT_EQ(cmd({"walk", "--background", "--for", "3600"}), 0);
     hexapod_msgs::msg::GaitState g;

@@ -26,7 +26,7 @@ TEST_F(Loop, WalkCommandCyclesThroughTheGaitStepsAndTheMonitorSeesIt) {
   auto commands = ctx_->create_reader<hexapod_msgs::msg::JointCommand>(topics::kJointCommands, profiles::kCommandStream.reader);
   start_gateway();
   start_control();
-  ASSERT_EQ(cmd({"stand"}), 0);
+  ASSERT_EQ(stand_when_ready(), 0);
   ASSERT_EQ(cmd({"walk", "--for", "600", "--background", "--controller", "linear-small", "--gait-period", "0.8"}), 0);
   // The monitor runs past many participant announcement periods (250 ms in the profiles): a
   // discovery packet lost under load is repeated within it.
@@ -83,7 +83,7 @@ TEST_F(Loop, InvalidCommandsAreRejectedWithReasons) {
   std::string err;
   EXPECT_EQ(cmd({"walk"}, &err), 1);  // relaxed: must stand first
   EXPECT_NE(err.find("stand first"), std::string::npos) << err;
-  ASSERT_EQ(cmd({"stand"}), 0);
+  ASSERT_EQ(stand_when_ready(), 0);
   EXPECT_EQ(cmd({"walk", "--gait-period", "nan"}, &err), 1);
   EXPECT_NE(err.find("finite"), std::string::npos) << err;
   EXPECT_EQ(cmd({"walk", "--step-length", "0.5"}, &err), 1);
@@ -154,7 +154,7 @@ TEST_F(Loop, KilledGatewayIsReportedWithinTwoDeadlinesAndARestartRecovers) {
   auto stability = ctx_->create_reader<hexapod_msgs::msg::StabilityState>(topics::kStability, profiles::kState.reader);
   start_gateway();
   start_control();
-  ASSERT_EQ(cmd({"stand"}), 0);
+  ASSERT_EQ(stand_when_ready(), 0);
   ASSERT_EQ(cmd({"walk", "--for", "600", "--background"}), 0);
   {  // The kill lands on a walk: the control computes stability from the gateway's joint states.
     hexapod_msgs::msg::StabilityState walking;
@@ -209,7 +209,7 @@ TEST_F(Loop, KilledControlSendsTheGatewayToItsSafeStateAndARestartRecovers) {
   auto diag = ctx_->create_reader<diagnostic_msgs::msg::DiagnosticArray>(topics::kDiagnostics, profiles::kDiagnostics.reader);
   start_gateway();
   start_control();
-  ASSERT_EQ(cmd({"stand"}), 0);
+  ASSERT_EQ(stand_when_ready(), 0);
   ASSERT_EQ(cmd({"walk", "--for", "600", "--background", "--gait-period", "0.8"}), 0);
   const RobotModel model = load_robot_model(HEXAPOD_DEFAULT_ROBOT_FILE);
   JointVector stand{};
@@ -253,7 +253,7 @@ TEST_F(Loop, KilledControlSendsTheGatewayToItsSafeStateAndARestartRecovers) {
   EXPECT_NE(gateway_message.find("joint commands: safe"), std::string::npos) << gateway_message;
 
   start_control();  // a new control service takes over (gait state starts relaxed: stand again)
-  ASSERT_EQ(cmd({"stand"}), 0);
+  ASSERT_EQ(stand_when_ready(), 0);
   ASSERT_EQ(cmd({"walk", "--for", "600", "--background", "--gait-period", "0.8"}), 0);
   double moved = 0.0;
   ASSERT_TRUE(wait_until(

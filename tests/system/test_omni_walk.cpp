@@ -49,7 +49,7 @@ class OmniWalk : public RobotFixture {
     auto stability = ctx_->create_reader<hexapod_msgs::msg::StabilityState>(topics::kStability, profiles::kStability.reader);
     auto gait = ctx_->create_reader<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.reader);
     Walked w;
-    EXPECT_EQ(cmd({"stand"}), 0);
+    EXPECT_EQ(stand_when_ready(), 0);
     hexapod_msgs::msg::SimTruth truth;
     // The stand's motion, then the start pose: a fixed 3 s (the truth reader drained meanwhile),
     // as "at rest" has no signal of its own and the start pose is the reference of the walk.
@@ -193,7 +193,7 @@ TEST_F(OmniWalk, CmdVelWalksAndItsSilenceStopsTheRobot) {
   start_control();
   auto twist = ctx_->create_writer<geometry_msgs::msg::Twist>(topics::kCmdVel, profiles::kLatchedWriter);
   auto gait = ctx_->create_reader<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.reader);
-  ASSERT_EQ(cmd({"stand"}), 0);
+  ASSERT_EQ(stand_when_ready(), 0);
   ASSERT_TRUE(twist.wait_for_readers(1, std::chrono::seconds(10)));
   geometry_msgs::msg::Twist t;
   t.linear().x(0.02);

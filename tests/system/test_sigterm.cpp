@@ -36,7 +36,7 @@ class Sigterm : public RobotFixture {
   }
   // Stand and walk, and wait until the control's stability says it walks.
   void walk() {
-    ASSERT_EQ(cmd({"stand"}), 0);
+    ASSERT_EQ(stand_when_ready(), 0);
     ASSERT_EQ(cmd({"walk", "--background", "--for", "3600"}), 0);
     ASSERT_TRUE(wait_walking());
   }
