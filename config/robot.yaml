@@ -93,3 +93,10 @@ gait:
   periodic_target: support  # ripple and wave centre the COG on the feet down at the moment (or: stance)
   guard_timeout: 12.0     # s, longest wait in step 2 before the gait stops with a fault (the first
                           # step 2 on 26 deg needs about 3-7 s to centre the COG, by gains)
+
+safety:
+  hold_limit: 10.0        # s, longest the gateway holds with torque on (a fault, a second writer, no
+                          # commands, a relaxed new control) before it sits the robot down
+  sit_speed: 0.02         # m/s, the body's descent in that sit (feet stay where they are)
+  sit_height: 0.035       # m, chest centre above the feet's plane where the sit ends and torque goes
+                          # off: 2 cm above the chest's 1.5 cm half thickness

@@ -85,6 +85,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"relax", "hold"}));
   app.add_option("--wait-subscribers", o.wait_subscribers, "Start only once this many participants read the robot's state (counted on the IMU topic, which control and recorders read)")
       ->capture_default_str()->check(CLI::Range(0, 64));
+  app.add_option("--hold-limit", o.hold_limit, "Seconds a hold with torque on may last (a fault, a second writer, no commands) "
+                 "before the gateway sits the robot down and turns torque off; default: safety.hold_limit of the robot description")
+      ->check(CLI::Range(0.1, 600.0));
   app.add_option("--speed-fraction", o.speed_fraction, "Share of each servo's speed the safety filter allows, (0, 1]")->capture_default_str()->check(CLI::Range(0.01, 1.0));
   if (const int rc = parse(app, argc, argv); rc >= 0) return rc;
   try {

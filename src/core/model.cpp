@@ -217,6 +217,11 @@ RobotModel parse_robot_model(const std::string& yaml_text, const std::string& so
   if (target == "support") m.gait.periodic_target = PeriodicTarget::kSupport;
   else if (target == "stance") m.gait.periodic_target = PeriodicTarget::kStance;
   else r.fail("gait.periodic_target", "unknown target '" + target + "' (support or stance)");
+  if (const YAML::Node sn = root["safety"]) {  // optional: the defaults of SafetySpec
+    if (sn["hold_limit"]) m.safety.hold_limit = r.number(sn, "hold_limit", "safety");
+    if (sn["sit_speed"]) m.safety.sit_speed = r.number(sn, "sit_speed", "safety");
+    if (sn["sit_height"]) m.safety.sit_height = r.number(sn, "sit_height", "safety");
+  }
   validate(m);
   return m;
 }
@@ -278,6 +283,11 @@ void validate(const RobotModel& m) {
   if (!(g.epsilon > 0.0)) fail("gait.epsilon", "must be positive");
   if (!(g.guard_timeout > 0.0)) fail("gait.guard_timeout", "must be positive");
   if (!(g.handover >= 0.0 && g.handover <= 0.2)) fail("gait.handover", "must be in [0, 0.2] s");
+  const SafetySpec& sp = m.safety;
+  if (!(sp.hold_limit > 0.0 && sp.hold_limit <= 600.0)) fail("safety.hold_limit", "must be in (0, 600] s");
+  if (!(sp.sit_speed > 0.0 && sp.sit_speed <= 0.2)) fail("safety.sit_speed", "must be in (0, 0.2] m/s");
+  if (!(sp.sit_height > 0.0 && sp.sit_height < g.stance_height))
+    fail("safety.sit_height", "must be positive and below gait.stance_height");
 }
 
 }  // namespace hexapod

@@ -105,6 +105,9 @@ InprocResult run_inproc(const RobotModel& model, const GainSchedule* fuzzy, cons
     gp.period = spec.period_s;
     gp.hold_at_start = true;   // at_start "hold": the default off real hardware
     gp.follow_gait = false;
+    gp.hold_limit = model.safety.hold_limit;
+    gp.sit_speed = model.safety.sit_speed;
+    gp.sit_height = model.safety.sit_height;
     supervisor::GatewayCore gateway(model, sim, gp);
     supervisor::ControlSupervisor control(model, spec.controller, fuzzy, spec.posture, {spec.period_s, true, 2.0});
     control.set_guard_always(spec.guard_only);

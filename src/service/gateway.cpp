@@ -34,8 +34,11 @@ using supervisor::GatewayCore;
 using supervisor::GatewayPolicy;
 using supervisor::HoldReason;
 
-GatewayPolicy policy_of(const GatewayOptions& o) {
+GatewayPolicy policy_of(const GatewayOptions& o, const RobotModel& m) {
   GatewayPolicy p;
+  p.hold_limit = o.hold_limit > 0.0 ? o.hold_limit : m.safety.hold_limit;
+  p.sit_speed = m.safety.sit_speed;
+  p.sit_height = m.safety.sit_height;
   p.period = std::chrono::duration<double>(o.common.period()).count();
   p.safe_timeout = o.safe_timeout;
   p.safe_relax = o.safe_state == "relax";
@@ -56,7 +59,7 @@ struct GatewayService::Impl {
         status_writer(dds.create_writer<hexapod_msgs::msg::GatewayStatus>(topics::kGatewayStatus, profiles::kState.writer)),
         cmd_reader(dds.create_reader<hexapod_msgs::msg::JointCommand>(topics::kJointCommands, profiles::kCommandStream.reader,
                                                                      writer_callbacks())),
-        core(m, *hw, policy_of(o)) {
+        core(m, *hw, policy_of(o, m)) {
     if (o.truth)
       truth_writer = std::make_unique<dds::Writer<hexapod_msgs::msg::SimTruth>>(
           dds.create_writer<hexapod_msgs::msg::SimTruth>(topics::kSimTruth, profiles::kSensorStream.writer));
@@ -79,6 +82,7 @@ struct GatewayService::Impl {
   void wait_for_answer(const hw::RobotState& state);
   void publish_diagnostics(const hw::RobotState& s);
   bool track_fault(const GatewayCore::Cycle& c);
+  void track_sit(double wall);
   void go_safe_and_stop();
 
   GatewayOptions o;
@@ -265,6 +269,27 @@ bool GatewayService::Impl::track_fault(const GatewayCore::Cycle& c) {
   return true;
 }
 
+// The planned sit (GatewayCore): which hold outlasted its bound, then seated, then acknowledged.
+void GatewayService::Impl::track_sit(double wall) {
+  if (!core.sitting()) {
+    spdlog::warn("gateway: RELAX commanded: the planned sit ends, torque off (the robot stays where it sat)");
+    return;
+  }
+  if (core.seated()) {
+    spdlog::error("gateway: planned sit done after lowering {:.0f} mm{}: torque off; command RELAX to acknowledge",
+                  1e3 * core.sit().lowered_by(), core.sit().stuck() ? " (as far as the legs could follow)" : "");
+    return;
+  }
+  const double held = wall - core.held_since();
+  spdlog::error("gateway: {} held for {:.1f} s, past the hold limit: sitting down ({:.0f} mm at {:.0f} mm/s, feet where they are), "
+                "then torque off", supervisor::to_string(core.sit_cause()), held, 1e3 * core.sit().drop(), 1e3 * core.policy().sit_speed);
+  if (o.common.event_log != nullptr) {
+    const std::int64_t now_ns = dds::EventLog::now_ns();
+    o.common.event_log->record("planned_sit", supervisor::to_string(core.sit_cause()),
+                               now_ns - static_cast<std::int64_t>(held * 1e9), now_ns);
+  }
+}
+
 // Lockstep: the simulation stands still until a command answers the state just sent. A state or
 // its answer lost (both best effort) is sent again, never stepped past: stepping on with the old
 // goal made a run depend on the host's load (seen under ctest -j2: a robot walking without its
@@ -360,8 +385,18 @@ void GatewayService::Impl::publish_diagnostics(const hw::RobotState& s) {
 void GatewayService::Impl::go_safe_and_stop() {
   if (o.before_stop) o.before_stop();
   // Bring the robot to its safe pose before releasing it (at most 1 s); never commanded, or
-  // relaxed (torque off): no motion.
-  if (!o.lockstep && core.mode() != CommandMode::kWaiting && !core.relaxed()) {
+  // relaxed (torque off): no motion. A planned sit goes on down instead (never up again), within
+  // the same second.
+  if (!o.lockstep && core.sitting() && !core.seated()) {
+    RateLoop sit_loop(o.common.period());
+    hw::RobotState s;
+    const double T = std::chrono::duration<double>(o.common.period()).count();
+    for (int k = 0; k < static_cast<int>(1.0 / T) && !core.seated(); ++k) {
+      const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+      core.cycle(wall, wall, s);
+      sit_loop.wait();
+    }
+  } else if (!o.lockstep && core.mode() != CommandMode::kWaiting && !core.relaxed() && !core.sitting()) {
     RateLoop safe_loop(o.common.period());
     hw::RobotState s;
     const double T = std::chrono::duration<double>(o.common.period()).count();
@@ -444,6 +479,10 @@ int GatewayService::Impl::run() {
       }
     }
     if (track_fault(c)) next_diag = wall;
+    if (c.sit_changed) {
+      track_sit(wall);
+      next_diag = wall;
+    }
     state_offered_missed_in_run = js_writer.status().deadline_missed;  // misses before this state
     publish_state(state);
     if (wall >= next_diag) {

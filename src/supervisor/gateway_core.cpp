@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "hexapod/core/kinematics.hpp"
 #include "hexapod/supervisor/sensor_watch.hpp"
@@ -29,12 +30,13 @@ const char* to_string(HoldReason r) {
     case HoldReason::kSecondWriter: return "second joint-command writer";
     case HoldReason::kGaitRelaxed: return "gait relaxed";
     case HoldReason::kNewControl: return "new control service relaxed: holding until it stands";
+    case HoldReason::kPlannedSit: return "planned sit";
   }
   return "unknown";
 }
 
 GatewayCore::GatewayCore(const RobotModel& model, hw::HardwareInterface& hw, GatewayPolicy policy)
-    : model_(model), hw_(hw), p_(policy), safety_(model, policy.speed_fraction) {
+    : model_(model), hw_(hw), p_(policy), safety_(model, policy.speed_fraction), sit_(model, policy.sit_speed, policy.sit_height) {
   standing_pose(model_, stand_);
 }
 
@@ -63,6 +65,11 @@ void GatewayCore::command(const JointVector& goal, double now) {
 }
 
 void GatewayCore::gait(bool active, bool new_writer, bool relax_commanded) {
+  if (sitting_) {  // only a commanded RELAX ends a sit: the robot then stays down, torque off
+    if (!(relax_commanded && !active)) return;
+    sitting_ = seated_ = false;
+    held_since_ = -1.0;
+  }
   if (active) {
     gait_active_ = true;
     new_control_hold_ = torque_adopted_ = false;
@@ -120,16 +127,52 @@ void GatewayCore::choose_targets(double now) {
     if (mode_ != CommandMode::kWaiting) reason_ = HoldReason::kGaitRelaxed;
   }
   relaxed_ = !targets_.torque_enable && (mode_ == CommandMode::kWaiting || (p_.follow_gait && !gait_active_));
+  bound_hold(now);
+}
+
+void GatewayCore::bound_hold(double now) {
+  const bool holding = targets_.torque_enable && reason_ != HoldReason::kNone;
+  if (!sitting_) {
+    held_since_ = !holding ? -1.0 : held_since_ < 0.0 ? now : held_since_;
+    if (held_since_ < 0.0 || now - held_since_ <= p_.hold_limit) return;
+    if (!sit_.begin(safety_.last(), up_)) return;  // no feet below the chest: nothing to sit on
+    sitting_ = true;
+    seated_ = false;
+    sit_start_ = now;
+    sit_cause_ = reason_;
+  }
+  reason_ = HoldReason::kPlannedSit;
+  relaxed_ = false;
+  if (seated_) {  // down: torque off, the goal tracks the joints
+    targets_.position = safety_.last();
+    targets_.torque_enable = false;
+    relaxed_ = true;
+    return;
+  }
+  const double t = now - sit_start_;
+  targets_.position = sit_.at(t);
+  targets_.torque_enable = true;
+  double err = 0.0;
+  for (std::size_t k = 0; k < kJoints; ++k) err = std::max(err, std::abs(safety_.last()[k] - targets_.position[k]));
+  seated_ = sit_.lowered(t) && err < 1e-3;
 }
 
 GatewayCore::Cycle GatewayCore::cycle(double now, double backend_time, hw::RobotState& state) {
   Cycle c;
   const CommandMode before = mode_;
+  const bool sitting_before = sitting_, seated_before = seated_;
   choose_targets(now);
   c.mode_changed = mode_ != before;
+  c.sit_changed = sitting_ != sitting_before || seated_ != seated_before || sitting_ != sit_seen_;
+  sit_seen_ = sitting_;
   safety_.apply(targets_, p_.period);
   c.write = hw_.write(targets_);
   c.read = hw_.read(backend_time, state);
+  if (state.imu.valid) {  // the vertical in {0}: R^T e_z, R of {0} in {G} (w, x, y, z)
+    const auto& o = state.imu.orientation;
+    const Eigen::Quaterniond R(o[0], o[1], o[2], o[3]);
+    if (std::abs(R.norm() - 1.0) < 0.1) up_ = R.normalized().conjugate() * Vec3(0.0, 0.0, 1.0);
+  }
   if (relaxed_) safety_.reset(state.position);  // torque off: the next goal starts from where the joints are
   // A goal write that did not go out (timed out, refused) is a fault as much as a servo's error
   // bits; a closed backend is the shell's to handle (it exits).
@@ -191,6 +234,15 @@ GatewayHealth gateway_health(const GatewayCore& core, const std::string& fault_t
     g.level = hw::DiagLevel::kError;
     g.fault = GatewayFault::kSecondWriter;
     g.message = "second joint-command writer, holding the last safe goal: " + writers + "; " + g.message;
+  }
+  if (core.sitting()) {  // ERROR until a RELAX ends it: the control service holds, STAND is refused
+    g.level = hw::DiagLevel::kError;
+    g.fault = GatewayFault::kPlannedSit;
+    char text[160];
+    std::snprintf(text, sizeof text, "planned sit (%s held past the hold limit): %s; command RELAX to acknowledge",
+                  to_string(core.sit_cause()),
+                  core.seated() ? "seated, torque off" : "lowering the body");
+    g.message = std::string(text) + "; " + g.message;
   }
   return g;
 }

@@ -1,7 +1,7 @@
 # Whole-system tests: the real executables as separate processes over Fast DDS.
 find_package(nlohmann_json REQUIRED)
 add_executable(test_system test_loop.cpp test_lockstep.cpp test_sigterm.cpp test_control_restart.cpp test_omni_walk.cpp
-  test_malformed.cpp test_writers.cpp)
+  test_malformed.cpp test_writers.cpp test_bounded_hold.cpp)
 target_link_libraries(test_system PRIVATE hexapod_dds hexapod_core nlohmann_json::nlohmann_json GTest::gtest_main hexapod_test_support hexapod_warnings)
 target_compile_definitions(test_system PRIVATE
   HEXAPOD_BIN_DIR="$<TARGET_FILE_DIR:hexapod_gateway>" HEXAPOD_RAW_WRITER="$<TARGET_FILE:hexapod_raw_writer>")

@@ -87,6 +87,13 @@ struct GaitDefaults {
   double handover = 0.0;         // s, ripple and wave: both feet down when one lands and the next lifts
 };
 
+// The bound on the gateway's holds and the planned sit it escalates to (supervisor/gateway_core.hpp).
+struct SafetySpec {
+  double hold_limit = 10.0;  // s, longest hold with torque on
+  double sit_speed = 0.02;   // m/s, the body's descent
+  double sit_height = 0.04;  // m, chest centre above the feet's plane at the end of the sit
+};
+
 struct RobotModel {
   std::string source;  // file it was loaded from, for error messages
   std::array<LegSpec, kLegs> legs;
@@ -97,6 +104,7 @@ struct RobotModel {
   std::vector<CompensationTarget> comp_y;  // receives delta-theta_y
   CompensationSpec compensation;
   GaitDefaults gait;
+  SafetySpec safety;
 
   const JointSpec& joint(std::size_t k) const { return legs[k / kJointsPerLeg].joints[k % kJointsPerLeg]; }
   double total_mass() const;

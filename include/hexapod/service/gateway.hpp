@@ -25,6 +25,7 @@ struct GatewayOptions {
   std::string safe_state = "stand";  // stand | relax
   std::string at_start = "relax";    // relax | hold: until the first joint command (see above)
   double speed_fraction = 0.8;       // share of servo speed the safety filter allows
+  double hold_limit = -1.0;          // s, longest hold before the planned sit; <= 0: the robot description's
   double lockstep_timeout = 2.0;     // s without an answer to a state before a warning (the simulation waits)
   double lockstep_resend = 0.1;      // s without an answer before the state is sent again
   int wait_subscribers = 0;          // before the first state: wait for this many readers of the IMU topic

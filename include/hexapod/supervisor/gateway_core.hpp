@@ -15,6 +15,10 @@
 // last safe goal until it clears; so does a second joint-command writer; with follow_gait, torque
 // is on only while the control service's gait is out of RELAX, except that a new control service
 // reporting RELAX while torque is on (a restart) holds the last goal until it stands.
+// Every hold with torque on (HOLD, SAFE, a fault, a second writer, a new control, waiting with
+// torque on) has a bound, hold_limit: past it the gateway sits the robot down (PlannedSit: the
+// feet stay, the body goes down along the vertical at sit_speed), then turns torque off, and stays
+// so until a RELAX is commanded (follow_gait) or the gateway restarts.
 #pragma once
 
 #include <array>
@@ -24,6 +28,7 @@
 #include "hexapod/hw/hardware.hpp"
 #include "hexapod/core/model.hpp"
 #include "hexapod/hw/safety.hpp"
+#include "hexapod/supervisor/planned_sit.hpp"
 
 namespace hexapod::supervisor {
 
@@ -41,6 +46,7 @@ enum class HoldReason : std::uint8_t {
   kSecondWriter,    // two joint-command writers: follow neither
   kGaitRelaxed,     // follow_gait and the gait is in RELAX: torque off
   kNewControl,      // follow_gait: a new control service reports RELAX while torque is on: hold
+  kPlannedSit,      // a hold outlasted hold_limit: sitting down, then torque off (sit_cause() says which)
 };
 const char* to_string(HoldReason r);
 
@@ -51,6 +57,9 @@ struct GatewayPolicy {
   bool hold_at_start = false;  // WAITING holds torque on at the measured position (at_start "hold")
   bool follow_gait = true;     // torque only while the gait is out of RELAX (at_start "relax")
   double speed_fraction = 0.8; // of each servo's speed, for the safety filter
+  double hold_limit = 10.0;    // s, longest hold with torque on before the planned sit
+  double sit_speed = 0.02;     // m/s, the body's descent in the planned sit
+  double sit_height = 0.04;    // m, chest centre above the feet's plane where the sit ends
 };
 
 class GatewayCore {
@@ -74,10 +83,17 @@ class GatewayCore {
   bool new_control_hold() const { return new_control_hold_; }
   void second_writer(bool conflicted);
 
+  bool sitting() const { return sitting_; }        // the planned sit began (until RELAX ends it)
+  bool seated() const { return seated_; }          // it ended: torque off
+  HoldReason sit_cause() const { return sit_cause_; }  // the hold that outlasted hold_limit
+  const PlannedSit& sit() const { return sit_; }
+  double held_since() const { return held_since_; }  // s (the cycle clock) the hold began; -1: none
+
   struct Cycle {
     hw::HwResult write = hw::HwResult::kOk, read = hw::HwResult::kOk;
     bool mode_changed = false;   // mode() differs from the last cycle's
     bool fault_changed = false;  // faulted() differs from the last cycle's
+    bool sit_changed = false;    // the planned sit began, ended seated, or was ended by a RELAX
   };
   // One cycle at now (s, the watchdog's clock): targets, safety filter, write(), read() at
   // backend_time, fault latch.
@@ -94,9 +110,11 @@ class GatewayCore {
   const hw::JointTargets& targets() const { return targets_; }
   const hw::SafetyFilter& safety() const { return safety_; }
   const JointVector& stand() const { return stand_; }
+  const GatewayPolicy& policy() const { return p_; }
 
  private:
   void choose_targets(double now);
+  void bound_hold(double now);
 
   const RobotModel& model_;
   hw::HardwareInterface& hw_;
@@ -111,6 +129,13 @@ class GatewayCore {
   bool new_control_hold_ = false;  // see gait()
   bool torque_adopted_ = false;    // see start()
   std::size_t unknown_joints_ = 0;
+  double held_since_ = -1.0;       // s, start of the current hold with torque on; -1: none
+  PlannedSit sit_;
+  bool sitting_ = false, seated_ = false;
+  bool sit_seen_ = false;  // sitting_ at the end of the last cycle (a RELAX between cycles ends it)
+  double sit_start_ = 0.0;
+  HoldReason sit_cause_ = HoldReason::kNone;
+  Vec3 up_{0.0, 0.0, 1.0};  // the vertical in {0}, from the last valid IMU sample
 };
 
 // The control service's GaitState as the gateway takes it (follow_gait): feeds GatewayCore::gait()
@@ -131,7 +156,7 @@ class GaitStateWatch {
 // holds its gait on ERROR (a hardware fault, the backend closed, a second joint-command writer);
 // WARN while commands are not followed or a backend cycle failed.
 // fault (GatewayStatus.FAULT_*): why ERROR, the typed half of the contract; kNone below ERROR.
-enum class GatewayFault : std::uint8_t { kNone = 0, kHardware = 1, kBackendClosed = 2, kSecondWriter = 3 };
+enum class GatewayFault : std::uint8_t { kNone = 0, kHardware = 1, kBackendClosed = 2, kSecondWriter = 3, kPlannedSit = 4 };
 struct GatewayHealth {
   hw::DiagLevel level = hw::DiagLevel::kOk;
   GatewayFault fault = GatewayFault::kNone;
