@@ -17,6 +17,7 @@
 
 #include "hexapod/core/kinematics.hpp"
 #include "hexapod_msgs/msg/GatewayStatus.h"
+#include "hexapod_msgs/msg/SimTruth.h"
 #include "robot.hpp"
 #include "robot_fixture.hpp"
 #include "settle.hpp"
@@ -134,6 +135,78 @@ TEST_F(BoundedHold, AFrozenControlEndsInAPlannedSitThatOnlyARelaxEnds) {
   ASSERT_TRUE(watch_until([&](const Status&) { return !q_.empty() && pose_of(q_).height > ref_->height - 0.002; },
                           std::chrono::seconds(10)));
 }
+
+// The same sit on the MuJoCo robot standing on an incline, facing uphill: the ground truth says
+// whether the COM stayed inside the feet in contact all the way down (true margin, along gravity)
+// and how far the chest travelled horizontally. Measured (20 mm/s, 3 runs): min margin 74-128, 74, 64 mm on
+// 0, 18, 26 deg, chest at most 1.1, 4.1, 5.4 mm; a foot now and then unloads for a sample (all six down in
+// 188-211 of about 200 samples, never fewer than 4; also at 10 mm/s, and on flat ground).
+class SitOnIncline : public BoundedHold, public ::testing::WithParamInterface<double> {};
+
+TEST_P(SitOnIncline, TheComStaysInsideTheFeetAllTheWayDown) {
+  const double slope = GetParam();
+  auto truth = ctx_->create_reader<hexapod_msgs::msg::SimTruth>(topics::kSimTruth, profiles::kSensorStream.reader);
+  gateway_ = std::make_unique<Child>(
+      std::vector<std::string>{bin("hexapod_gateway"), "--profile", profile_, "--log-level", "warn", "--backend", "sim",
+                               "--slope-deg", std::to_string(slope), "--at-start", "relax", "--hold-limit",
+                               std::to_string(kHoldLimit)},
+      dds::test::temp_path("gateway.err"));
+  start_control();
+  ASSERT_EQ(stand_when_ready(), 0);
+  ASSERT_TRUE(hexapod::test::wait_until_still(
+      [&]() -> std::optional<std::vector<double>> {
+        watch_until([](const Status&) { return true; }, milliseconds(0));
+        return q_.empty() ? std::nullopt : std::optional<std::vector<double>>(q_);
+      },
+      0.006, milliseconds(500), std::chrono::seconds(20)));  // one encoder count: the sim reports counts
+  hexapod_msgs::msg::SimTruth t;
+  auto latest_truth = [&] {
+    bool any = false;
+    while (truth.take_latest(t)) any = true;
+    return any;
+  };
+  ASSERT_TRUE(wait_until(latest_truth, std::chrono::seconds(2)));
+  const double margin_standing = t.true_margin_m(), x0 = t.body_position()[0], y0 = t.body_position()[1];
+  ASSERT_FALSE(t.overturned()) << t.overturn_cause();
+
+  control_->signal(SIGSTOP);
+  const auto is_sit = [](const Status& s) { return s.fault() == hexapod_msgs::msg::GatewayStatus_Constants::FAULT_PLANNED_SIT; };
+  const auto seated = [](const Status& s) { return s.message().find("seated, torque off") != std::string::npos; };
+  ASSERT_TRUE(watch_until(is_sit, milliseconds(static_cast<int>(1000 * (kHoldLimit + 4.0))))) << last_.message();
+  // Down to the end of the descent (torque still on): the truth on the way.
+  double min_margin = INFINITY, max_slide = 0.0;  // slide: the chest's horizontal travel in the world
+  int min_feet_down = kLegs, samples = 0, samples_all_down = 0;
+  bool overturned = false;
+  const bool down = watch_until(
+      [&](const Status& s) {
+        if (latest_truth()) {
+          min_margin = std::min(min_margin, t.true_margin_m());
+          max_slide = std::max(max_slide, std::hypot(t.body_position()[0] - x0, t.body_position()[1] - y0));
+          int n = 0;
+          for (bool c : t.foot_contact()) n += c ? 1 : 0;
+          min_feet_down = std::min(min_feet_down, n);
+          ++samples;
+          samples_all_down += n == static_cast<int>(kLegs) ? 1 : 0;
+          overturned = overturned || t.overturned();
+        }
+        return seated(s);
+      },
+      std::chrono::seconds(15));
+  control_->signal(SIGCONT);
+  ASSERT_TRUE(down) << last_.message();
+  std::printf("sit on %.0f deg: true margin %.1f mm standing, min %.1f mm on the way down; chest's horizontal travel "
+              "%.1f mm; feet down: all six in %d of %d samples, never fewer than %d; overturned before torque off: %s\n",
+              slope, 1e3 * margin_standing, 1e3 * min_margin, 1e3 * max_slide, samples_all_down, samples, min_feet_down,
+              overturned ? "yes" : "no");
+  RecordProperty("min_true_margin_mm", static_cast<int>(1e3 * min_margin));
+  EXPECT_FALSE(overturned) << t.overturn_cause();
+  EXPECT_GT(min_margin, 0.0);
+  EXPECT_GE(min_feet_down, 4);
+  EXPECT_LT(max_slide, 0.010);
+}
+
+INSTANTIATE_TEST_SUITE_P(Slopes, SitOnIncline, ::testing::Values(0.0, 18.0, 26.0),
+                         [](const ::testing::TestParamInfo<double>& i) { return std::to_string(static_cast<int>(i.param)) + "deg"; });
 
 }  // namespace
 }  // namespace hexapod::system_test
