@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "hexapod/core/percentile.hpp"
+
 namespace hexapod::bench {
 
 struct LatencySummary {
@@ -22,10 +24,7 @@ struct LatencySummary {
 
 // Nearest-rank percentile (q in (0, 1]) of an ascending, non-empty vector of nanoseconds, in us.
 inline double percentile_us(const std::vector<std::int64_t>& sorted_ns, double q) {
-  const auto n = static_cast<double>(sorted_ns.size());
-  auto rank = static_cast<std::size_t>(std::ceil(q * n));
-  rank = std::clamp<std::size_t>(rank, 1, sorted_ns.size());
-  return static_cast<double>(sorted_ns[rank - 1]) / 1000.0;
+  return static_cast<double>(percentile_of_sorted(sorted_ns, q)) / 1000.0;
 }
 
 class LatencyRecorder {

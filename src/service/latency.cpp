@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "hexapod/core/percentile.hpp"
+
 namespace hexapod::service {
 
 bool LatencyTracker::answered(std::uint64_t seq, std::int64_t t_ns) {
@@ -17,13 +19,7 @@ bool LatencyTracker::answered(std::uint64_t seq, std::int64_t t_ns) {
 
 double LatencyTracker::percentile_us(double p) const {
   if (count_ == 0) return 0.0;
-  const auto need = static_cast<std::uint64_t>(p / 100.0 * static_cast<double>(count_));
-  std::uint64_t seen = 0;
-  for (std::size_t i = 0; i < histogram_.size(); ++i) {
-    seen += histogram_[i];
-    if (seen > need) return static_cast<double>(i) + 0.5;
-  }
-  return static_cast<double>(histogram_.size());
+  return static_cast<double>(percentile_bin(histogram_, count_, p / 100.0)) + 0.5;  // the bin's middle
 }
 
 }  // namespace hexapod::service

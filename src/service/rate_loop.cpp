@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <thread>
 
+#include "hexapod/core/percentile.hpp"
+
 namespace hexapod::service {
 
 namespace {
@@ -49,14 +51,11 @@ CycleStats RateLoop::stats() const {
   s.max_ms = max_ms_;
   s.wake_late_max_ms = wake_late_max_ms_;
   s.wakes_late_over_period = wakes_late_;
-  std::uint64_t seen = 0;
-  for (std::size_t i = 0; i < histogram_.size(); ++i) {
-    seen += histogram_[i];
-    if (seen * 100 >= cycles_ * 99) {
-      // The last bin holds every overrun: past it the p99 is only known to be at most the max.
-      s.p99_ms = i + 1 < histogram_.size() ? bin_ms() * static_cast<double>(i + 1) : max_ms_;
-      break;
-    }
+  if (cycles_ > 0) {
+    // The bin's upper edge. The last bin holds every overrun: past it the p99 is only known to be
+    // at most the max.
+    const std::size_t i = percentile_bin(histogram_, cycles_, 0.99);
+    s.p99_ms = i + 1 < histogram_.size() ? bin_ms() * static_cast<double>(i + 1) : max_ms_;
   }
   return s;
 }

@@ -9,6 +9,7 @@ add_executable(test_core
   test_posture.cpp
   test_control_core.cpp
   test_settle.cpp
+  test_percentile.cpp
 )
 target_include_directories(test_core PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(test_core PRIVATE hexapod_core hexapod_fuzzy ${orocos_kdl_LIBRARIES} GTest::gtest_main hexapod_test_support hexapod_warnings)

@@ -51,6 +51,8 @@ class RobotProcesses {
                                        dds::test::temp_path(file + "_control.err"));
   }
   bool running() { return gateway_->running() && control_->running(); }
+  pid_t gateway_pid() const { return gateway_->pid(); }
+  pid_t control_pid() const { return control_->pid(); }
   std::string logs() const { return "gateway: " + gateway_->stderr_text() + "\ncontrol: " + control_->stderr_text(); }
   const RobotOptions& options() const { return o_; }
 

@@ -14,8 +14,11 @@
 #include <gtest/gtest.h>
 
 #include "hexapod/dds/context.hpp"
+#include "hexapod/dds/domain.hpp"
 #include "hexapod/dds/profiles.hpp"
 #include "robot_processes.hpp"
+#include "udp_ports.hpp"
+#include "wait.hpp"
 
 namespace hexapod::interop_test {
 namespace {
@@ -26,18 +29,28 @@ namespace profiles = dds::profiles;
 constexpr int kRobots = 6;
 
 TEST(ManyParticipants, ThirteenOnThePlainLoopbackProfileAllFindEachOther) {
-  setenv("ROS_DOMAIN_ID", std::to_string(dds::test::random_domain()).c_str(), 1);
+  const std::uint32_t domain = dds::test::random_domain();
+  setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1);
+  // A participant has its id once it bound its unicast ports (Fast DDS takes the first free one),
+  // seen in /proc: a participant of the test's made to watch the robots start would take an id
+  // itself (it must be the thirteenth).
+  const auto ports = dds::domain_ports(domain);
   std::vector<std::unique_ptr<RobotProcesses>> robots;
   for (int i = 1; i <= kRobots; ++i) {
     RobotOptions o;
     o.ros_namespace = "r" + std::to_string(i);
     o.profile = std::string(profiles::kParticipantLoopback);
     robots.push_back(std::make_unique<RobotProcesses>(o));
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // ids in start order
+    const RobotProcesses& r = *robots.back();
+    ASSERT_TRUE(hexapod::test::wait_until(
+        [&] {
+          // + 10: the unicast ports (7410 + 250 d + 2 id), not the shared multicast one
+          return hexapod::test::has_udp_port_in(r.gateway_pid(), ports.first + 10, ports.last) &&
+                 hexapod::test::has_udp_port_in(r.control_pid(), ports.first + 10, ports.last);
+        },
+        std::chrono::seconds(10)))
+        << "robot r" << i << " bound no port of domain " << domain << " within 10 s\n" << r.logs();
   }
-  // Fixed times on purpose: the participant ids are the subject, and a participant of the test's
-  // made earlier to watch the robots start would take one of them (it must be the thirteenth).
-  std::this_thread::sleep_for(std::chrono::seconds(1));
   dds::ContextOptions co;
   co.qos_file = HEXAPOD_DEFAULT_QOS_FILE;
   co.participant_profile = std::string(profiles::kParticipantLoopback);

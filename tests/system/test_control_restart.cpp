@@ -6,10 +6,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "robot_fixture.hpp"
+#include "settle.hpp"
 #include "wait.hpp"
 
 namespace hexapod::system_test {
@@ -45,9 +47,16 @@ TEST_F(ControlRestart, ANewControlStartingRelaxedDoesNotDropAStandingRobot) {
                                      dds::test::temp_path("gateway.err"));
   start_control();
   ASSERT_EQ(stand_when_ready(), 0);
-  // Risen to the standing pose, settled. Left a fixed time: "settled" (the simulated body at rest)
-  // has no signal of its own, and the reference pose is taken here.
-  std::this_thread::sleep_for(milliseconds(2500));
+  // Risen to the standing pose and settled (joints still within one encoder count for 0.5 s):
+  // the reference pose is taken here.
+  ASSERT_TRUE(hexapod::test::wait_until_still(
+      [&]() -> std::optional<std::vector<double>> {
+        sensor_msgs::msg::JointState js;
+        std::optional<std::vector<double>> q;
+        while (states.take_latest(js)) q = js.position();
+        return q;
+      },
+      0.006, milliseconds(500), std::chrono::seconds(15)));
   const auto standing = positions(states);
   ASSERT_EQ(standing.size(), 18u);
 

@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "hexapod/core/kinematics.hpp"
+#include "hexapod/core/percentile.hpp"
 #include "robot_fixture.hpp"
 
 namespace hexapod::system_test {
@@ -77,11 +78,7 @@ std::size_t count_fastrtps_files() {
 
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::lround(p / 100.0 * static_cast<double>(v.size() - 1)))];
-}
+double percentile(const std::vector<double>& v, double p) { return hexapod::percentile(v, p / 100.0); }  // p in %
 
 class KillStorm : public RobotFixture {
  protected:
