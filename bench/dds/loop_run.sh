@@ -32,7 +32,8 @@ loop_run() {
   done
   sleep 1
   "$apps/hexapod_cmd" stand "${profile[@]}" > /dev/null
-  "$apps/hexapod_cmd" walk "${profile[@]}" --controller fuzzy > /dev/null
+  # --for: a WALK lasts one 2 s lease unless renewed (hexapod_msgs 0.6.0)
+  "$apps/hexapod_cmd" walk "${profile[@]}" --controller fuzzy --for $((secs + 6)) --background > /dev/null
   for p in "${pids[@]}"; do wait "$p"; done
   pids=()
   wait "$probe"

@@ -56,7 +56,8 @@ run() {
   done
   sleep 1
   "$apps/hexapod_cmd" stand "${profile[@]}" --qos "$qos" > /dev/null
-  "$apps/hexapod_cmd" walk "${profile[@]}" --qos "$qos" --controller fuzzy > /dev/null
+  # --for: a WALK lasts one 2 s lease unless renewed (hexapod_msgs 0.6.0)
+  "$apps/hexapod_cmd" walk "${profile[@]}" --qos "$qos" --controller fuzzy --for $((secs + 6)) --background > /dev/null
   for p in "${pids[@]}"; do wait "$p"; done
   pids=()
 }
