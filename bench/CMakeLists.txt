@@ -1,3 +1,3 @@
-foreach(area core fuzzy dds sim dynamixel)
+foreach(area core fuzzy dds sim dynamixel safety)
   add_subdirectory(${area})
 endforeach()

@@ -1,0 +1,192 @@
+// hexapod_safe_stop_matrix: what the robot does when its control service dies mid-step (issue "A
+// real robot when things go wrong", item 4). For each slope and each of N moments of the gait
+// cycle: a fresh gateway (--backend sim) and control service (fuzzy), STAND, a walk renewed by
+// hexapod_cmd walk --for, two gait cycles, then SIGKILL to the control at the moment; the
+// gateway's own stop (HOLD, then SAFE) is watched on the ground truth for --watch seconds:
+//   overturned     the simulator's latch (tilt past 45 deg or the chest on the ground)
+//   true margin    the COM projected along gravity against the feet in contact, its minimum, m
+//   slip           the largest horizontal travel of a foot while it stays in contact, m (feet in
+//                  the world from the chest's true pose and forward kinematics of the joint states)
+// One JSON line per case on stdout. Real processes, on ROS_DOMAIN_ID.
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "hexapod/core/kinematics.hpp"
+#include "hexapod/dds/context.hpp"
+#include "hexapod/proc/child_process.hpp"
+#include "hexapod_msgs/msg/GaitState.h"
+#include "hexapod_msgs/msg/SimTruth.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using hexapod::proc::ChildProcess;
+namespace topics = hexapod::dds::topics;
+namespace profiles = hexapod::dds::profiles;
+
+double now_s(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double stamp_s(const builtin_interfaces::msg::Time& t) { return t.sec() + 1e-9 * t.nanosec(); }
+
+struct Case {
+  double slope = 0.0, phase = 0.0;  // phase: share of the gait cycle after a step 2 began
+  bool walked = false, overturned = false;
+  double margin_before = INFINITY, min_margin = INFINITY, slip = 0.0;
+  int no_foot_down = 0;  // truth samples with no foot in contact (margin -inf)
+  std::string cause;
+};
+
+class Matrix {
+ public:
+  Matrix(std::string apps, std::string profile, double period, double watch)
+      : apps_(std::move(apps)), profile_(std::move(profile)), period_(period), watch_(watch),
+        model_(hexapod::load_robot_model(HEXAPOD_DEFAULT_ROBOT_FILE)) {}
+
+  Case run(double slope, double phase) {
+    Case c;
+    c.slope = slope;
+    c.phase = phase;
+    hexapod::dds::ContextOptions o;
+    o.qos_file = HEXAPOD_DEFAULT_QOS_FILE;
+    o.participant_profile = profile_;
+    hexapod::dds::Context ctx(o);
+    auto gait = ctx.create_reader<hexapod_msgs::msg::GaitState>(topics::kGaitState, profiles::kState.reader);
+    auto truth = ctx.create_reader<hexapod_msgs::msg::SimTruth>(topics::kSimTruth, profiles::kSensorStream.reader);
+    auto states = ctx.create_reader<sensor_msgs::msg::JointState>(topics::kJointStates, profiles::kSensorStream.reader);
+    const auto logs = [](const std::string& f) { return hexapod::proc::SpawnOptions{{}, "/tmp/hexapod_safe_stop_" + f, "/tmp/hexapod_safe_stop_" + f}; };
+    ChildProcess gateway({apps_ + "/hexapod_gateway", "--profile", profile_, "--log-level", "warn", "--backend", "sim", "--slope-deg",
+                          std::to_string(slope)},
+                         logs("gateway.log"));
+    auto control = std::make_unique<ChildProcess>(
+        std::vector<std::string>{apps_ + "/hexapod_control", "--profile", profile_, "--log-level", "warn", "--controller", "fuzzy"},
+        logs("control.log"));
+    if (!cmd({"stand", "--controller", "fuzzy", "--timeout", "10"})) return c;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2000));  // the stand-up's motion (no "done" signal)
+    if (phase < 0.0) return watch_stop(c, truth, states, nullptr, nullptr);  // the noise floor: standing, nothing killed
+    ChildProcess walker({apps_ + "/hexapod_cmd", "walk", "--profile", profile_, "--log-level", "warn", "--controller", "fuzzy",
+                         "--gait-period", std::to_string(period_), "--for", "600"},
+                        logs("walker.log"));
+    // The moment: `phase` of a cycle after the third step 2 began.
+    const auto t0 = Clock::now();
+    hexapod_msgs::msg::GaitState g;
+    int step2_starts = 0, last_phase = -1;
+    double step2_at = -1.0;
+    while (now_s(t0) < 20.0 && step2_starts < 3) {
+      while (gait.take_latest(g)) {
+        if (g.phase() == 2 && last_phase != 2) {
+          ++step2_starts;
+          step2_at = now_s(t0);
+        }
+        last_phase = g.phase();
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (step2_starts < 3) return c;
+    c.walked = true;
+    hexapod_msgs::msg::SimTruth t;
+    while (now_s(t0) < step2_at + phase * period_) {
+      while (truth.take_latest(t)) c.margin_before = std::min(c.margin_before, t.true_margin_m());
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    control->signal(SIGKILL);
+    control.reset();
+    return watch_stop(c, truth, states, &walker, &gateway);
+  }
+
+ private:
+  // Watches the gateway's stop for watch_ s: feet in the world while in contact, the margin.
+  Case watch_stop(Case c, hexapod::dds::Reader<hexapod_msgs::msg::SimTruth>& truth,
+                  hexapod::dds::Reader<sensor_msgs::msg::JointState>& states, ChildProcess* walker, ChildProcess* gateway) {
+    const auto t0 = Clock::now();
+    std::map<double, hexapod_msgs::msg::SimTruth> by_stamp;  // the truth of each joint-state stamp
+    hexapod_msgs::msg::SimTruth t;
+    std::array<bool, hexapod::kLegs> touching{};
+    std::array<Eigen::Vector2d, hexapod::kLegs> touched_at{};
+    sensor_msgs::msg::JointState js;
+    while (now_s(t0) < watch_) {
+      while (truth.take_latest(t)) {
+        by_stamp[stamp_s(t.header().stamp())] = t;
+        if (std::isfinite(t.true_margin_m())) c.min_margin = std::min(c.min_margin, t.true_margin_m());
+        else ++c.no_foot_down;
+        if (t.overturned() && !c.overturned) {
+          c.overturned = true;
+          c.cause = t.overturn_cause();
+        }
+      }
+      while (states.take_latest(js)) {
+        const auto it = by_stamp.find(stamp_s(js.header().stamp()));
+        if (it == by_stamp.end() || js.position().size() != hexapod::kJoints) continue;
+        const auto& tr = it->second;
+        const Eigen::Quaterniond R(tr.body_orientation()[0], tr.body_orientation()[1], tr.body_orientation()[2], tr.body_orientation()[3]);
+        const Eigen::Vector3d chest(tr.body_position()[0], tr.body_position()[1], tr.body_position()[2]);
+        for (std::size_t i = 0; i < hexapod::kLegs; ++i) {
+          const auto q = hexapod::LegAngles{js.position()[3 * i], js.position()[3 * i + 1], js.position()[3 * i + 2]};
+          const Eigen::Vector2d foot = (chest + R * hexapod::foot_position(model_.legs[i], q)).head<2>();
+          if (!tr.foot_contact()[i]) {
+            touching[i] = false;
+          } else if (!touching[i]) {
+            touching[i] = true;
+            touched_at[i] = foot;
+          } else {
+            c.slip = std::max(c.slip, (foot - touched_at[i]).norm());
+          }
+        }
+        by_stamp.erase(by_stamp.begin(), it);
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    if (walker != nullptr) walker->kill_now();
+    if (gateway != nullptr) gateway->terminate(std::chrono::milliseconds(3000));
+    return c;
+  }
+
+  bool cmd(std::vector<std::string> args) {
+    args.insert(args.begin(), apps_ + "/hexapod_cmd");
+    args.insert(args.end(), {"--profile", profile_, "--log-level", "warn"});
+    ChildProcess p(args, hexapod::proc::SpawnOptions{{}, "/tmp/hexapod_safe_stop_cmd.log", "/tmp/hexapod_safe_stop_cmd.log"});
+    return p.wait(std::chrono::seconds(30)).value_or(-1) == 0;
+  }
+  std::string apps_, profile_;
+  double period_, watch_;
+  hexapod::RobotModel model_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hexapod_safe_stop_matrix: the control service killed at N moments of the gait cycle on each slope; "
+               "overturn, true margin and foot slip of the gateway's stop (bench tool, real processes, MuJoCo)"};
+  std::string apps = HEXAPOD_APPS_DIR, profile = "hexapod_participant_loopback";
+  std::vector<double> slopes{0.0, 18.0, 26.0};
+  int moments = 20;
+  double period = 1.6, watch = 4.0;
+  app.add_option("--apps", apps, "Directory of hexapod_gateway, hexapod_control and hexapod_cmd")->capture_default_str();
+  app.add_option("--profile", profile, "Participant profile of every process")->capture_default_str();
+  app.add_option("--slopes", slopes, "Inclines, deg")->capture_default_str();
+  app.add_option("--moments", moments, "Moments per gait cycle at which the control is killed")->capture_default_str()->check(CLI::Range(1, 100));
+  app.add_option("--gait-period", period, "Gait cycle, s")->capture_default_str()->check(CLI::Range(0.4, 5.0));
+  app.add_option("--watch", watch, "Seconds of the gateway's stop watched after the kill")->capture_default_str()->check(CLI::Range(1.0, 30.0));
+  app.footer("Environment: ROS_DOMAIN_ID (use one no other robot is on). One JSON line per case; exit 0, 64 bad command line.");
+  CLI11_PARSE(app, argc, argv);
+  Matrix m(apps, profile, period, watch);
+  for (double slope : slopes)
+    for (int k = -1; k < moments; ++k) {  // -1: standing, nothing killed (the measurement's noise floor)
+      const Case c = m.run(slope, k < 0 ? -1.0 : static_cast<double>(k) / moments);
+      std::printf("{\"slope_deg\": %.1f, \"phase\": %.3f, \"walked\": %s, \"overturned\": %s, \"cause\": \"%s\", "
+                  "\"margin_before_mm\": %.1f, \"min_margin_mm\": %.1f, \"no_foot_down_samples\": %d, \"slip_mm\": %.1f}\n",
+                  c.slope, c.phase, c.walked ? "true" : "false", c.overturned ? "true" : "false", c.cause.c_str(),
+                  1e3 * c.margin_before, 1e3 * c.min_margin, c.no_foot_down, 1e3 * c.slip);
+      std::fflush(stdout);
+    }
+  return 0;
+}
