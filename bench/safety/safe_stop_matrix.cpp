@@ -37,6 +37,13 @@ namespace profiles = hexapod::dds::profiles;
 
 double now_s(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 double stamp_s(const builtin_interfaces::msg::Time& t) { return t.sec() + 1e-9 * t.nanosec(); }
+// mm with one decimal, or null (JSON has no infinity): no sample, or no foot down.
+std::string mm(double m) {
+  if (!std::isfinite(m)) return "null";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f", 1e3 * m);
+  return b;
+}
 
 struct Case {
   double slope = 0.0, phase = 0.0;  // phase: share of the gait cycle after a step 2 began
@@ -183,9 +190,9 @@ int main(int argc, char** argv) {
     for (int k = -1; k < moments; ++k) {  // -1: standing, nothing killed (the measurement's noise floor)
       const Case c = m.run(slope, k < 0 ? -1.0 : static_cast<double>(k) / moments);
       std::printf("{\"slope_deg\": %.1f, \"phase\": %.3f, \"walked\": %s, \"overturned\": %s, \"cause\": \"%s\", "
-                  "\"margin_before_mm\": %.1f, \"min_margin_mm\": %.1f, \"no_foot_down_samples\": %d, \"slip_mm\": %.1f}\n",
+                  "\"margin_before_mm\": %s, \"min_margin_mm\": %s, \"no_foot_down_samples\": %d, \"slip_mm\": %s}\n",
                   c.slope, c.phase, c.walked ? "true" : "false", c.overturned ? "true" : "false", c.cause.c_str(),
-                  1e3 * c.margin_before, 1e3 * c.min_margin, c.no_foot_down, 1e3 * c.slip);
+                  mm(c.margin_before).c_str(), mm(c.min_margin).c_str(), c.no_foot_down, mm(c.slip).c_str());
       std::fflush(stdout);
     }
   return 0;

@@ -1,5 +1,7 @@
 #include "hexapod/service/command_writers.hpp"
 
+#include "hexapod/supervisor/sensor_writers.hpp"
+
 #include <cstdio>
 
 namespace hexapod::service {
@@ -83,12 +85,7 @@ std::string CommandWriters::describe(double now) const {
   for (const auto& e : entries_) {
     if (!e.used || !e.matched) continue;
     ++n;
-    std::string d = e.description;
-    if (d.empty()) {
-      char hex[33];
-      for (std::size_t i = 0; i < e.key.size(); ++i) std::snprintf(hex + 2 * i, 3, "%02x", e.key[i]);
-      d = hex;
-    }
+    std::string d = e.description.empty() ? supervisor::writer_key_hex(e.key) : e.description;
     if (!(e.last_command >= 0.0 && now - e.last_command <= window_)) d += " (matched, silent)";
     list += (list.empty() ? "" : ", ") + d;
   }

@@ -53,19 +53,19 @@ bool SensorWriters::update(double now) {
   return conflicted_ != was;
 }
 
+std::string writer_key_hex(const std::array<std::uint8_t, 16>& key) {
+  char hex[33];
+  for (std::size_t i = 0; i < key.size(); ++i) std::snprintf(hex + 2 * i, 3, "%02x", key[i]);
+  return hex;
+}
+
 std::string SensorWriters::describe(double now) const {
   std::string list;
   std::size_t n = 0;
   for (const auto& e : entries_) {
     if (!(e.used && e.last >= 0.0 && now - e.last <= window_)) continue;
     ++n;
-    std::string d = e.description;
-    if (d.empty()) {
-      char hex[33];
-      for (std::size_t i = 0; i < e.key.size(); ++i) std::snprintf(hex + 2 * i, 3, "%02x", e.key[i]);
-      d = hex;
-    }
-    list += (list.empty() ? "" : ", ") + d;
+    list += (list.empty() ? "" : ", ") + (e.description.empty() ? writer_key_hex(e.key) : e.description);
   }
   return std::to_string(n) + " " + stream_ + " writers: " + list;
 }

@@ -27,9 +27,6 @@ std::string origin(const Iso3& T) {
          num(ypr[1]) + " " + num(ypr[0]) + "\"/>";
 }
 
-// The constant part of a D-H row after its Rz(theta): Tz(d) Tx(a) Rx(alpha).
-Iso3 after_theta(const DhRow& r) { return dh_transform(0.0, r.d, r.a, r.alpha); }
-
 // A link of length a along its x axis: a thin box for RViz, and the mass m_ij at bias_j (Eqs. 9-11)
 // with the inertia of that box (URDF needs a positive inertia for a massive link).
 void link(std::ostringstream& out, const std::string& name, double length, double mass, double bias) {
@@ -52,37 +49,6 @@ void fixed_joint(std::ostringstream& out, const std::string& name, const std::st
 }
 
 }  // namespace
-
-Iso3 base_from_frame0() { return Iso3(Eigen::AngleAxisd(-kPi / 2, Vec3::UnitZ())); }
-
-std::vector<TreeJoint> robot_tree(const RobotModel& model) {
-  std::vector<TreeJoint> tree;
-  tree.push_back({"imu_joint", "base_link", "imu_link", base_from_frame0(), -1});
-  for (std::size_t leg = 0; leg < model.legs.size(); ++leg) {
-    const LegSpec& spec = model.legs[leg];
-    const DhRow& mount = spec.dh[0];
-    const std::string mount_link = spec.name + "_mount_link";
-    tree.push_back({spec.name + "_mount", "base_link", mount_link,
-                    base_from_frame0() * dh_transform(mount.theta_offset, mount.d, mount.a, mount.alpha), -1});
-    std::string parent = mount_link;
-    Iso3 constant = Iso3::Identity();  // what lies between the parent link and this joint's Rz(q)
-    for (std::size_t j = 0; j < kJointsPerLeg; ++j) {
-      const DhRow& r = spec.dh[j + 1];
-      const std::string child = spec.joints[j].name + "_link";
-      tree.push_back({spec.joints[j].name, parent, child, constant * Eigen::AngleAxisd(r.theta_offset, Vec3::UnitZ()),
-                      static_cast<int>(leg * kJointsPerLeg + j)});
-      parent = child;
-      constant = after_theta(r);
-    }
-    tree.push_back({spec.name + "_foot_joint", parent, spec.name + "_foot", constant, -1});
-  }
-  return tree;
-}
-
-Iso3 joint_pose(const TreeJoint& j, double q) {
-  if (j.joint < 0) return j.origin;
-  return j.origin * Eigen::AngleAxisd(q, Vec3::UnitZ());
-}
 
 std::string make_urdf(const RobotModel& model, const std::string& robot_name) {
   std::ostringstream out;

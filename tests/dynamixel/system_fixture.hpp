@@ -126,14 +126,8 @@ class SystemFixture : public ::testing::Test {
   bool joints_at_rest() {
     auto states = ctx_->create_reader<sensor_msgs::msg::JointState>(dds::topics::kJointStates,
                                                                     dds::profiles::kSensorStream.reader);
-    return wait_until_still(
-        [&]() -> std::optional<std::vector<double>> {
-          sensor_msgs::msg::JointState js;
-          std::optional<std::vector<double>> q;
-          while (states.take_latest(js)) q = js.position();
-          return q;
-        },
-        0.0052, std::chrono::milliseconds(300), std::chrono::seconds(15));
+    return wait_until_joints_still<sensor_msgs::msg::JointState>(states, 0.0052, std::chrono::milliseconds(300),
+                                                                 std::chrono::seconds(15));
   }
 
   RobotModel model_;

@@ -83,14 +83,8 @@ struct RobotView {
 // Waits until robot ns's joints are at rest (its stand-up done): 0.2 mrad for 300 ms, at most 15 s.
 bool still(dds::Context& ctx, const std::string& ns) {
   auto states = ctx.create_reader<sensor_msgs::msg::JointState>("/" + ns + "/joint_states", profiles::kSensorStream.reader);
-  return hexapod::test::wait_until_still(
-      [&]() -> std::optional<std::vector<double>> {
-        sensor_msgs::msg::JointState s;
-        std::optional<std::vector<double>> q;
-        while (states.take_latest(s)) q = s.position();
-        return q;
-      },
-      2e-4, std::chrono::milliseconds(300), std::chrono::seconds(15));
+  return hexapod::test::wait_until_joints_still<sensor_msgs::msg::JointState>(states, 2e-4, std::chrono::milliseconds(300),
+                                                                              std::chrono::seconds(15));
 }
 
 std::size_t count_in(const std::vector<std::uint64_t>& stamps, const std::set<std::uint64_t>& set) {

@@ -37,4 +37,19 @@ bool wait_until_still(NextPositions next_positions, double tol_rad, std::chrono:
   return false;
 }
 
+// The same on a joint-state reader (anything with take_latest(JointState&), JointState having
+// position()): the newest sample's positions each poll.
+template <class JointState, class Reader>
+bool wait_until_joints_still(Reader& states, double tol_rad, std::chrono::milliseconds quiet,
+                             std::chrono::milliseconds timeout) {
+  return wait_until_still(
+      [&]() -> std::optional<std::vector<double>> {
+        JointState js;
+        std::optional<std::vector<double>> q;
+        while (states.take_latest(js)) q = js.position();
+        return q;
+      },
+      tol_rad, quiet, timeout);
+}
+
 }  // namespace hexapod::test

@@ -74,6 +74,15 @@ class BoundedHold : public RobotFixture {
         },
         timeout, milliseconds(5));
   }
+  // The joints at rest (the stand-up done): within tol_rad for `quiet`, at most 20 s.
+  bool at_rest(double tol_rad, milliseconds quiet) {
+    return hexapod::test::wait_until_still(
+        [&]() -> std::optional<std::vector<double>> {
+          watch_until([](const Status&) { return true; }, milliseconds(0));
+          return q_.empty() ? std::nullopt : std::optional<std::vector<double>>(q_);
+        },
+        tol_rad, quiet, std::chrono::seconds(20));
+  }
   std::optional<dds::Reader<sensor_msgs::msg::JointState>> states_;
   std::optional<dds::Reader<Status>> status_;
   Status last_;
@@ -86,12 +95,7 @@ TEST_F(BoundedHold, AFrozenControlEndsInAPlannedSitThatOnlyARelaxEnds) {
   start_gateway({"--at-start", "relax", "--hold-limit", std::to_string(kHoldLimit)});
   start_control();
   ASSERT_EQ(stand_when_ready(), 0);
-  ASSERT_TRUE(hexapod::test::wait_until_still(
-      [&]() -> std::optional<std::vector<double>> {
-        watch_until([](const Status&) { return true; }, milliseconds(0));
-        return q_.empty() ? std::nullopt : std::optional<std::vector<double>>(q_);
-      },
-      1e-4, milliseconds(300), std::chrono::seconds(15)));
+  ASSERT_TRUE(at_rest(1e-4, milliseconds(300)));
   ref_ = pose_of(q_);
 
   control_->signal(SIGSTOP);  // a hung control: its joint commands stop, it says nothing
@@ -153,12 +157,7 @@ TEST_P(SitOnIncline, TheComStaysInsideTheFeetAllTheWayDown) {
       dds::test::temp_path("gateway.err"));
   start_control();
   ASSERT_EQ(stand_when_ready(), 0);
-  ASSERT_TRUE(hexapod::test::wait_until_still(
-      [&]() -> std::optional<std::vector<double>> {
-        watch_until([](const Status&) { return true; }, milliseconds(0));
-        return q_.empty() ? std::nullopt : std::optional<std::vector<double>>(q_);
-      },
-      0.006, milliseconds(500), std::chrono::seconds(20)));  // one encoder count: the sim reports counts
+  ASSERT_TRUE(at_rest(0.006, milliseconds(500)));  // one encoder count: the sim reports counts
   hexapod_msgs::msg::SimTruth t;
   auto latest_truth = [&] {
     bool any = false;

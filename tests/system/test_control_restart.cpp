@@ -49,14 +49,8 @@ TEST_F(ControlRestart, ANewControlStartingRelaxedDoesNotDropAStandingRobot) {
   ASSERT_EQ(stand_when_ready(), 0);
   // Risen to the standing pose and settled (joints still within one encoder count for 0.5 s):
   // the reference pose is taken here.
-  ASSERT_TRUE(hexapod::test::wait_until_still(
-      [&]() -> std::optional<std::vector<double>> {
-        sensor_msgs::msg::JointState js;
-        std::optional<std::vector<double>> q;
-        while (states.take_latest(js)) q = js.position();
-        return q;
-      },
-      0.006, milliseconds(500), std::chrono::seconds(15)));
+  ASSERT_TRUE(hexapod::test::wait_until_joints_still<sensor_msgs::msg::JointState>(states, 0.006, milliseconds(500),
+                                                                                   std::chrono::seconds(15)));
   const auto standing = positions(states);
   ASSERT_EQ(standing.size(), 18u);
 

@@ -17,6 +17,9 @@
 
 namespace hexapod::supervisor {
 
+// A writer's 16-byte key (GUID prefix and entity id) in hex, for a writer that has no description yet.
+std::string writer_key_hex(const std::array<std::uint8_t, 16>& key);
+
 class SensorWriters {
  public:
   using Key = std::array<std::uint8_t, 16>;
