@@ -45,7 +45,7 @@ bin="$root/build/src/apps"
 rm -rf "$out"
 mkdir -p "$out"
 # A domain of our own, so the demo does not talk to another robot (or test) on this host.
-export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$((100 + RANDOM % 100))}"
+. "$root/scripts/lease-domain.sh" && lease_domain
 common=(--profile hexapod_participant_loopback --log-level info)
 settle_s=3
 gateway_s=$((walk_s + settle_s + 5))

@@ -27,7 +27,7 @@ TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 "$HERE/make-certs.sh" "$TMP/certs" >/dev/null
 P="--profile hexapod_participant_loopback --log-level error"
-export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$((200 + $$ % 30))}"
+. "$HERE/lease-domain.sh" && lease_domain
 
 now() { date +%s%N; }
 field() { sed -E "s/.*\"$1\":([0-9.]+).*/\1/" "$2"; }

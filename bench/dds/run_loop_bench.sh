@@ -15,7 +15,7 @@ build="${1:-$root/build}"
 soak="${2:-60}"
 apps="$build/src/apps"
 out="$(mktemp -d /tmp/hexapod_loop_bench.XXXXXX)"
-export ROS_DOMAIN_ID=$((150 + RANDOM % 50))
+. "$root/scripts/lease-domain.sh" && lease_domain
 profile=(--profile hexapod_participant_loopback --log-level error)
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }

@@ -20,9 +20,7 @@ apps="$build/src/apps"
 out="$build/loop-cost"
 mkdir -p "$out"
 for tool in perf strace; do command -v "$tool" > /dev/null || { echo "run_loop_cost.sh: needs $tool (apt install linux-perf strace)" >&2; exit 2; }; done
-exec {lock}> /tmp/hexapod-dds-domain-99.lock
-flock -n "$lock" || { echo "run_loop_cost.sh: DDS domain 99 is leased by another run" >&2; exit 2; }
-export ROS_DOMAIN_ID=99
+. "$root/scripts/lease-domain.sh" && lease_domain
 profile=(--profile hexapod_participant_loopback --log-level warn)
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2> /dev/null || true; done; wait 2> /dev/null || true; }

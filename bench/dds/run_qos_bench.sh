@@ -14,7 +14,7 @@ rounds="${2:-3}"
 secs="${3:-20}"
 apps="$build/src/apps"
 out="$(mktemp -d /tmp/hexapod_qos_bench.XXXXXX)"
-export ROS_DOMAIN_ID=$((150 + RANDOM % 50))
+. "$root/scripts/lease-domain.sh" && lease_domain
 profile=(--profile hexapod_participant_loopback_many --log-level warn)
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }

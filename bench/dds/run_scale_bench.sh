@@ -43,7 +43,7 @@ for tool in tcpdump fast-discovery-server stdbuf; do
 done
 [ -x "$apps/hexapod_gateway" ] || { echo "run_scale_bench: no $apps/hexapod_gateway (build first: scripts/build.sh)" >&2; exit 2; }
 out="$(mktemp -d /tmp/hexapod_scale_bench.XXXXXX)"
-export ROS_DOMAIN_ID=$((150 + RANDOM % 50))
+. "$root/scripts/lease-domain.sh" && lease_domain
 unset ROS_DISCOVERY_SERVER ROS_SUPER_CLIENT
 base=$((7400 + 250 * ROS_DOMAIN_ID))
 server_port=$((21000 + RANDOM % 2000))
