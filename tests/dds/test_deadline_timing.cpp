@@ -6,10 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <fstream>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -66,12 +68,35 @@ TEST(DeadlineTiming, RequestedMissIsNeverReportedBeforeTheDeadline) {
   // until then the reader drops the writer's samples (2 of 5 lost once under ctest -j2).
   ASSERT_TRUE(writer.wait_for_readers(1, 5s));
   ASSERT_TRUE(reader.wait_for_writers(1, 5s));
+  // Beside it, this process's own stalls: a thread that wakes every millisecond records each gap
+  // between its wake-ups over 5 ms. A report late past the bound fails only when no such stall
+  // covers its lateness (a loaded 2-core machine under ctest -j2 delayed one by 42 ms).
+  std::atomic<bool> probing{true};
+  std::vector<std::pair<std::int64_t, std::int64_t>> stalls;  // [from, to] ns
+  std::thread probe([&] {
+    std::int64_t last = hd::EventLog::now_ns();
+    while (probing.load()) {
+      std::this_thread::sleep_for(1ms);
+      const std::int64_t t = hd::EventLog::now_ns();
+      if (t - last > 5'000'000) stalls.emplace_back(last, t);
+      last = t;
+    }
+  });
   sensor_msgs::msg::JointState js;
   constexpr int kRounds = 5;
   for (int k = 0; k < kRounds; ++k) {
     writer.write(js);
     hold_for(40ms);  // fixed silence: a miss about 6 ms after the sample, then more
   }
+  probing = false;
+  probe.join();
+  // The longest stall of this process overlapping [from, to], ms.
+  const auto stalled_ms = [&](std::int64_t from, std::int64_t to) {
+    std::int64_t longest = 0;
+    for (const auto& [a, b] : stalls)
+      if (a < to && b > from) longest = std::max(longest, b - a);
+    return 1e-6 * static_cast<double>(longest);
+  };
   std::lock_guard<std::mutex> lock(m);
   ASSERT_EQ(arrivals.size(), static_cast<std::size_t>(kRounds));
   for (int k = 0; k < kRounds; ++k) {
@@ -80,8 +105,14 @@ TEST(DeadlineTiming, RequestedMissIsNeverReportedBeforeTheDeadline) {
     const double after_ms = 1e-6 * static_cast<double>(*first - arrivals[k]);
     // The listener stamps the arrival a few us after Fast DDS sets the deadline: 0.2 ms of slack.
     EXPECT_GE(after_ms, 1e-6 * kRequested - 0.2) << "sample " << k;
-    EXPECT_LT(after_ms, 1e-6 * kRequested + 30.0) << "sample " << k;  // still reported, within the silence
-    std::printf("sample %d: requested miss %.3f ms after it arrived (deadline %.0f ms)\n", k, after_ms, 1e-6 * kRequested);
+    // Still reported within the silence, unless this process stalled for as long as it was late
+    // (machine noise delays a report; only an early one is the bug this test is about).
+    const double late_ms = after_ms - 1e-6 * kRequested, stall_ms = stalled_ms(arrivals[k], *first);
+    if (late_ms >= 30.0) {
+      EXPECT_GE(stall_ms, late_ms - 5.0) << "sample " << k << ": " << late_ms << " ms late, no stall to explain it";
+    }
+    std::printf("sample %d: requested miss %.3f ms after it arrived (deadline %.0f ms); longest stall of this process "
+                "meanwhile %.1f ms\n", k, after_ms, 1e-6 * kRequested, stall_ms);
   }
 }
 
